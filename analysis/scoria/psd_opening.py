@@ -50,6 +50,9 @@ packings), the analytic FCC hole sizes and a voxel method.
 >>> round(float(op.diameters(np.array([[1.0, 1.0, 1.0]]))[0][0]), 6)   # 2 (sqrt 3 - 1)
 1.464102
 """
+import itertools
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 from scipy.spatial import Delaunay, cKDTree
 
@@ -66,7 +69,11 @@ N_POOL = 6
 N_COARSE_BEST = 6
 N_POLISH_ROUNDS = 3
 CHUNK = 4096
+#: the 15 ways to pick 4 of 6 spheres
+_QUADS6 = np.array(list(itertools.combinations(range(6), 4)))
 VERTEX_CHUNK = 20000
+#: classes with at most this many balls near the query points are checked by brute force
+BRUTE_BALLS = 32
 
 
 def fibonacci_directions(n):
@@ -96,12 +103,16 @@ def tangent_balls(C, R, plane=False, both=False):
         D = np.concatenate([D, n[:, None]], axis=1)
         b = np.concatenate([b, np.zeros((len(b), 1))], axis=1)
         dr = np.concatenate([dr, np.zeros((len(dr), 1))], axis=1)
-    det = np.linalg.det(D)
+    # Cramer's rule (rows d_i): x = sum_j b_j (d_k x d_l) / det -- far cheaper than
+    # batched np.linalg.solve on millions of 3x3 systems.
+    cof = np.stack([np.cross(D[:, 1], D[:, 2]), np.cross(D[:, 2], D[:, 0]),
+                    np.cross(D[:, 0], D[:, 1])], axis=1)
+    det = np.einsum("mi,mi->m", D[:, 0], cof[:, 0])
     scale = np.einsum("mij,mij->m", D, D) ** 1.5 + 1e-300
     ok = np.abs(det) > 1e-10 * scale
-    Ds = np.where(ok[:, None, None], D, np.eye(3))
-    p = np.linalg.solve(Ds, b[..., None])[..., 0]
-    q = np.linalg.solve(Ds, dr[..., None])[..., 0]
+    inv_det = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    p = np.einsum("mj,mjd->md", b, cof) * inv_det[:, None]
+    q = np.einsum("mj,mjd->md", dr, cof) * inv_det[:, None]
     # c' = p - r q ; |c'|^2 = (r + R0)^2
     r0 = R[:, 0]
     qa = np.einsum("mi,mi->m", q, q) - 1.0
@@ -140,22 +151,46 @@ class BallSet:
         r = self.radii[self.index]
         self.classes = []
         if r.size:
-            edges = r.max() / 1.25 ** np.arange(0, 200)
             cls = np.floor(np.log(r.max() / r) / np.log(1.25)).astype(int)
             for k in np.unique(cls):
                 ids = self.index[cls == k]
                 self.classes.append((ids, cKDTree(self.centres[ids]), float(self.radii[ids].max())))
-            del edges
 
-    def max_containing(self, points, k=16):
+    def max_containing(self, points, k=16, workers=1):
         pts = np.asarray(points, float).reshape(-1, 3)
         best = np.full(len(pts), -np.inf)
         arg = np.full(len(pts), -1, dtype=np.int64)
+        if not len(pts):
+            return best, arg
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
         for ids, tree, r_hi in self.classes:  # largest radii first
             todo = np.nonzero(best < r_hi)[0]
+            if not todo.size:
+                continue
+            # Only balls reaching the points' bounding box can contain one: this skips the
+            # huge balls outside the packing's hull (their classes hold few, far-apart balls
+            # within r_hi of every point, which would saturate every k-d tree query).
+            c, r = self.centres[ids], self.radii[ids]
+            gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=1)
+            near = gap <= r * (1 + 1e-12)
+            if not near.any():
+                continue
+            if near.sum() <= BRUTE_BALLS:
+                g = ids[near]
+                for s0 in range(0, todo.size, 4096):
+                    t = todo[s0:s0 + 4096]
+                    d2 = np.einsum("nmd,nmd->nm", *(pts[t][:, None] - self.centres[g][None],) * 2)
+                    val = np.where(d2 <= (self.radii[g] * (1 + 1e-12)) ** 2, self.values[g], -np.inf)
+                    m = val.argmax(axis=1)
+                    v = val[np.arange(len(t)), m]
+                    better = v > best[t]
+                    best[t[better]] = v[better]
+                    arg[t[better]] = g[m][better]
+                continue
             kk = min(k, len(ids))
             while todo.size:
-                d, j = tree.query(pts[todo], k=kk, distance_upper_bound=r_hi * (1 + 1e-12))
+                d, j = tree.query(pts[todo], k=kk, distance_upper_bound=r_hi * (1 + 1e-12),
+                                  workers=workers)
                 if kk == 1:
                     d, j = d[:, None], j[:, None]
                 found = np.isfinite(d)
@@ -182,7 +217,12 @@ def vertex_balls(solid, tri=None, progress_stream=None):
         tri = Delaunay(solid.centres)
     S = tri.simplices
     cen, r = tangent_balls(solid.centres[S], solid.radii[S])
-    bad = ~np.isfinite(r)
+    # Every local maximum of rho lies in the convex hull of its 4 sphere centres, hence in
+    # their bounding box, so its radius is below the box diagonal: bigger balls (the flat
+    # tetrahedra of the hull, the walks heading out of the packing) can never become
+    # vertices, and their exact rho far outside the packing is the costliest query there is.
+    r_limit = _radius_limit(solid)
+    bad = ~np.isfinite(r) | (r > r_limit)
     # Seeds: the tetrahedron's tangent ball, or its centroid when there is none.
     cen[bad] = solid.centres[S[bad]].mean(axis=1)
     rho = solid.rho(cen)
@@ -198,59 +238,104 @@ def vertex_balls(solid, tri=None, progress_stream=None):
         # other seeds first jump to the best tangent ball of their nearest spheres.
         walk = empty[ii]
         if walk.any():
-            cen[ii[walk]], rho[ii[walk]] = _vertex_walk(solid, cen[ii[walk]], rho[ii[walk]])
+            cen[ii[walk]], rho[ii[walk]] = _vertex_walk(solid, cen[ii[walk]], rho[ii[walk]], r_limit)
         if (~walk).any():
-            cen[ii[~walk]], rho[ii[~walk]] = ascend(solid, cen[ii[~walk]], rho[ii[~walk]])
+            cen[ii[~walk]], rho[ii[~walk]] = ascend(solid, cen[ii[~walk]], rho[ii[~walk]], r_limit)
         prog.update(len(ii))
     if progress_stream is not None:
         prog.done()
     return cen, rho, tri
 
 
+def _radius_limit(solid):
+    """Upper bound (m) of the radius of any local maximum of rho: the diagonal of the
+    bounding box of the sphere centres."""
+    return float(np.linalg.norm(solid.centres.max(axis=0) - solid.centres.min(axis=0)))
+
+
+def _may_be_below(solid, cen, r_limit):
+    """False where rho(cen) > r_limit for sure: rho >= distance to the centres' bounding box
+    minus the largest radius (spares the exact query far outside the packing)."""
+    lo, hi = solid.centres.min(axis=0), solid.centres.max(axis=0)
+    with np.errstate(invalid="ignore"):
+        gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo - cen, cen - hi)), axis=1)
+        return ~(gap - solid.r_max > r_limit)
+
+
+def _hull_weights(nrm):
+    """Barycentric weights (m, 4) of the origin in the tetrahedra of unit vectors ``nrm``
+    (m, 4, 3), and whether each tetrahedron is non-degenerate (Cramer's rule).
+
+    The origin is in the convex hull of the 4 directions iff all weights are >= 0."""
+    E = nrm[:, 1:] - nrm[:, :1]                               # columns e_1..e_3 of n_0 + E mu
+    cof = np.stack([np.cross(E[:, 1], E[:, 2]), np.cross(E[:, 2], E[:, 0]),
+                    np.cross(E[:, 0], E[:, 1])], axis=1)
+    det = np.einsum("mi,mi->m", E[:, 0], cof[:, 0])
+    ok = np.abs(det) > 1e-12
+    inv_det = np.where(ok, 1.0 / np.where(ok, det, 1.0), np.nan)
+    mu = -np.einsum("md,mjd->mj", nrm[:, 0], cof) * inv_det[:, None]
+    return np.concatenate([1.0 - mu.sum(axis=1, keepdims=True), mu], axis=1), ok
+
+
+def _unit_directions(solid, cen, Q):
+    vec = solid.centres[Q] - cen[:, None]
+    return vec / np.sqrt(np.einsum("mkd,mkd->mk", vec, vec))[..., None]
+
+
 def _is_local_max(solid, cen, Q):
     """Whether 0 is in the convex hull of the unit directions from ``cen`` to spheres ``Q``."""
-    vec = solid.centres[Q] - cen[:, None]
-    nrm = vec / np.linalg.norm(vec, axis=2, keepdims=True)
-    M = np.concatenate([np.transpose(nrm, (0, 2, 1)), np.ones((len(cen), 1, 4))], axis=1)
-    ok = np.abs(np.linalg.det(M)) > 1e-12
-    lam = np.full((len(cen), 4), -1.0)
-    rhs = np.zeros((int(ok.sum()), 4, 1))
-    rhs[:, 3] = 1.0
-    lam[ok] = np.linalg.solve(M[ok], rhs)[..., 0]
+    lam, ok = _hull_weights(_unit_directions(solid, cen, Q))
     return ok & np.all(lam >= -1e-9, axis=1)
 
 
-def ascend(solid, cen, rho):
-    """Move balls (centres (m, 3), exact radii rho (m,)) uphill in rho to local maxima."""
+def _same_centre(cen, scale):
+    """Groups of equal centres (to ``scale`` m): representatives (g,) and the group (m,) of
+    each row. Many seeds climb to the same vertex, so every step runs on one per group."""
+    fin = np.all(np.isfinite(cen), axis=1)
+    key = np.zeros((len(cen), 3), np.int64)
+    key[fin] = np.round(cen[fin] / scale).astype(np.int64)
+    key = np.concatenate([key, np.where(fin, -1, np.arange(len(cen)))[:, None]], axis=1)
+    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    return first, inv.reshape(-1)
+
+
+def ascend(solid, cen, rho, r_limit=np.inf):
+    """Move balls (centres (m, 3), exact radii rho (m,)) uphill in rho to local maxima
+    (steps to radii above ``r_limit`` (m), which no local maximum has, are not taken)."""
     cen = cen.copy()
     rho = rho.copy()
+    scale = 1e-9 * solid.radii.min()
     # Ascent: from the current centre, every 4 of its 6 nearest spheres gives a tangent
     # ball; the best one (by rho over the 12 nearest, then exactly) replaces the current.
-    import itertools
-    quads = np.array(list(itertools.combinations(range(6), 4)))
+    # Only balls that moved in the previous step are stepped again (the step is a
+    # deterministic function of the centre), one per group of equal centres.
+    active = np.arange(len(cen))
     for _ in range(N_VERTEX_ASCENT):
-        nb = solid.nearest(cen, 12)
+        if not active.size:
+            break
+        first, group = _same_centre(cen[active], scale)
+        rep = active[first]
+        nb = solid.nearest(cen[rep], 12)
         six = nb[:, :6]
-        Cq = solid.centres[six[:, quads]]                      # (m, 15, 4, 3)
-        Rq = solid.radii[six[:, quads]]
+        Cq = solid.centres[six[:, _QUADS6]]                     # (g, 15, 4, 3)
+        Rq = solid.radii[six[:, _QUADS6]]
         c2, r2 = tangent_balls(Cq.reshape(-1, 4, 3), Rq.reshape(-1, 4))
-        c2 = c2.reshape(len(cen), -1, 3)
-        dd = np.linalg.norm(c2[:, :, None, :] - solid.centres[nb][:, None], axis=3) - solid.radii[nb][:, None]
+        c2 = c2.reshape(len(rep), -1, 3)
+        diff = c2[:, :, None, :] - solid.centres[nb][:, None]
+        dd = np.sqrt(np.einsum("gqkd,gqkd->gqk", diff, diff)) - solid.radii[nb][:, None]
         approx = np.where(np.all(np.isfinite(c2), axis=2), dd.min(axis=2), -np.inf)
         k = approx.argmax(axis=1)
-        cb = c2[np.arange(len(cen)), k]
-        okc = np.isfinite(approx[np.arange(len(cen)), k])
-        rho2 = np.full(len(cen), -np.inf)
+        cb = c2[np.arange(len(rep)), k]
+        okc = np.isfinite(approx[np.arange(len(rep)), k]) & _may_be_below(solid, cb, r_limit)
+        rho2 = np.full(len(rep), -np.inf)
         rho2[okc] = solid.rho(cb[okc])
-        up = rho2 > rho * (1 + 1e-12)
-        if not up.any():
-            break
-        cen[up], rho[up] = cb[up], rho2[up]
-    return _vertex_walk(solid, cen, rho)
+        up = ((rho2 > rho[rep] * (1 + 1e-12)) & (rho2 <= r_limit))[group]
+        cen[active[up]], rho[active[up]] = cb[group[up]], rho2[group[up]]
+        active = active[up]
+    return _vertex_walk(solid, cen, rho, r_limit)
 
 
-
-def _vertex_walk(solid, cen, rho, max_steps=30, n_cand=16):
+def _vertex_walk(solid, cen, rho, r_limit=np.inf, max_steps=30, n_cand=16):
     """Walk every ball to a local maximum of rho along the Apollonius diagram.
 
     A ball tangent to 4 spheres is a local maximum iff its centre lies in the convex hull
@@ -258,7 +343,13 @@ def _vertex_walk(solid, cen, rho, max_steps=30, n_cand=16):
     sphere with the most negative lambda is released and the ball grows along the edge of
     the 3 others until a new sphere touches it: the smallest tangent radius above the
     current one among the ``n_cand`` nearest spheres, on the side away from the released one.
+    A step to a radius above ``r_limit`` (m) is not taken: no maximum lies beyond it.
     """
+    if len(cen) > 1:
+        first, group = _same_centre(cen, 1e-9 * solid.radii.min())
+        if len(first) < len(cen):
+            c1, r1 = _vertex_walk(solid, cen[first], rho[first], r_limit, max_steps, n_cand)
+            return c1[group], r1[group]
     cen = cen.copy()
     rho = rho.copy()
     active = np.nonzero(np.isfinite(rho) & (rho > 0))[0]
@@ -268,14 +359,7 @@ def _vertex_walk(solid, cen, rho, max_steps=30, n_cand=16):
         c = cen[active]
         nb = solid.nearest(c, n_cand)
         Q = nb[:, :4]
-        vec = solid.centres[Q] - c[:, None]
-        nrm = vec / np.linalg.norm(vec, axis=2, keepdims=True)
-        M = np.concatenate([np.transpose(nrm, (0, 2, 1)), np.ones((len(c), 1, 4))], axis=1)
-        rhs = np.zeros((len(c), 4, 1))
-        rhs[:, 3] = 1.0
-        okm = np.abs(np.linalg.det(M)) > 1e-12
-        lam = np.full((len(c), 4), np.nan)
-        lam[okm] = np.linalg.solve(M[okm], rhs[okm])[..., 0]
+        lam, okm = _hull_weights(_unit_directions(solid, c, Q))
         at_max = okm & np.all(lam >= -1e-9, axis=1)
         move = np.nonzero(okm & ~at_max)[0]
         if not move.size:
@@ -302,8 +386,10 @@ def _vertex_walk(solid, cen, rho, max_steps=30, n_cand=16):
         has = np.isfinite(rbest)
         idx = np.nonzero(has)[0]
         cnew = cc[idx, j[idx]]
-        exact = solid.rho(cnew)
-        ok = exact > rho[active[move[idx]]] * (1 + 1e-12)
+        near = _may_be_below(solid, cnew, r_limit)
+        exact = np.full(len(idx), -np.inf)
+        exact[near] = solid.rho(cnew[near])
+        ok = (exact > rho[active[move[idx]]] * (1 + 1e-12)) & (exact <= r_limit)
         sel = active[move[idx[ok]]]
         cen[sel], rho[sel] = cnew[ok], exact[ok]
         active = sel
@@ -311,7 +397,6 @@ def _vertex_walk(solid, cen, rho, max_steps=30, n_cand=16):
 
 
 def _combos(T):
-    import itertools
     pairs = np.array(list(itertools.combinations(range(T), 2)), dtype=np.int64).reshape(-1, 2)
     triples = np.array(list(itertools.combinations(range(T), 3)), dtype=np.int64).reshape(-1, 3)
     return pairs, triples
@@ -397,7 +482,7 @@ def _through_point(solid, x, nb):
     b = d / p[..., None]
     n = len(x)
     rows = np.arange(n)[:, None]
-    Hall = a[:, None, :] + np.einsum("nkd,md->nmk", b, _DIRS)     # (n, M, K)
+    Hall = a[:, None, :] + (b @ _DIRS.T).transpose(0, 2, 1)       # (n, M, K); matmul >> einsum
     arg = Hall.argmax(axis=2)
     H = np.take_along_axis(Hall, arg[..., None], axis=2)[..., 0]
     best_dirs = np.argsort(H, axis=1)[:, :N_COARSE_BEST]
@@ -407,7 +492,7 @@ def _through_point(solid, x, nb):
     for _ in range(N_POLISH_ROUNDS):
         pool, valid = _pool(support, a.shape[1], N_POOL)
         cand = _active_candidates(a[rows, pool], b[rows, pool], valid)
-        Hc_all = a[:, None, :] + np.einsum("nkd,nmd->nmk", b, cand)
+        Hc_all = a[:, None, :] + cand @ b.transpose(0, 2, 1)
         argc = Hc_all.argmax(axis=2)
         Hc = np.take_along_axis(Hc_all, argc[..., None], axis=2)[..., 0]
         Hc = np.where(np.all(np.isfinite(cand), axis=2), Hc, np.inf)
@@ -436,14 +521,20 @@ class Opening:
         packing's hull); default the packing's bounding-box diagonal.
     refine : also ascend from each point's best ball through it to the nearest local
         maximum of rho (finds vertices no tetrahedron seed reached; costs ~2x).
+    workers : threads (1 = single core): the k-d tree queries of the build use ``workers``
+        threads (scipy), :meth:`diameters` runs ``workers`` chunks of points at once
+        (numpy and scipy release the GIL in their loops). Results do not depend on it.
     """
 
-    def __init__(self, centres, radii, cap=None, refine=True, progress_stream=None):
+    def __init__(self, centres, radii, cap=None, refine=True, progress_stream=None, workers=1):
         self.refine = refine
-        self.solid = SolidDistance(centres, radii)
+        self.workers = max(1, int(workers))
+        self.solid = SolidDistance(centres, radii, workers=self.workers)
         if len(self.solid.radii) < 5:
             raise ValueError("the opening needs at least 5 spheres (one Delaunay tetrahedron)")
         vc, vr, self.tri = vertex_balls(self.solid, progress_stream=progress_stream)
+        # the point loop parallelises over chunks instead of inside each query
+        self.solid.workers = 1
         # Many seeds climb to the same vertex: keep one ball per centre (the containment
         # queries would otherwise saturate on copies).
         q = np.round(vc / (1e-7 * self.solid.radii.min())).astype(np.int64)
@@ -461,11 +552,22 @@ class Opening:
         n = len(x)
         P = np.empty(n)
         bc = np.empty((n, 3))
-        for s0 in range(0, n, CHUNK):
-            sl = slice(s0, min(n, s0 + CHUNK))
-            P[sl], bc[sl] = self._chunk(x[sl])
-            if progress is not None:
-                progress.update(sl.stop - sl.start)
+        chunks = [slice(s0, min(n, s0 + CHUNK)) for s0 in range(0, n, CHUNK)]
+        if self.workers == 1 or len(chunks) < 2:
+            results = (self._chunk(x[sl]) for sl in chunks)
+            pool = None
+        else:
+            pool = ThreadPoolExecutor(self.workers)
+            results = pool.map(lambda sl: self._chunk(x[sl]), chunks)
+        try:
+            for sl, (p, c) in zip(chunks, results):
+                P[sl], bc[sl] = p, c
+                if progress is not None:
+                    progress.update(sl.stop - sl.start)
+        finally:
+            if pool is not None:
+                # Ctrl-C: drop the queued chunks instead of finishing them
+                pool.shutdown(wait=True, cancel_futures=True)
         return P, bc, 0.5 * P
 
     def _chunk(self, x):
@@ -517,9 +619,6 @@ class Opening:
         r = np.where(use_x, rho_x, r)
         cen = np.where(use_x[:, None], x, cen)
         return 2.0 * r, cen
-
-
-_QUADS6 = np.array([q for q in __import__("itertools").combinations(range(6), 4)])
 
 
 def _tangent_containing(solid, start, x, n_near=12):

@@ -28,9 +28,11 @@ class SolidDistance:
     Parameters
     ----------
     centres : (N, 3) m.  radii : (N,) m, > 0.
+    workers : threads of each k-d tree query (scipy ``workers``; 1 = single core).
     """
 
-    def __init__(self, centres, radii):
+    def __init__(self, centres, radii, workers=1):
+        self.workers = int(workers)
         self.centres = np.ascontiguousarray(centres, dtype=float).reshape(-1, 3)
         self.radii = np.ascontiguousarray(radii, dtype=float).reshape(-1)
         self.r_max = float(self.radii.max())
@@ -43,7 +45,7 @@ class SolidDistance:
 
     def _class_query(self, tree, ids, pts, k):
         k = min(k, len(ids))
-        d, j = tree.query(pts, k=k)
+        d, j = tree.query(pts, k=k, workers=self.workers)
         if k == 1:
             d, j = d[:, None], j[:, None]
         return d, ids[j]
@@ -57,7 +59,7 @@ class SolidDistance:
         rows = np.arange(n)
         # First guess: the nearest centre of every class.
         for ids, tree, _ in self.classes:
-            d, j = tree.query(pts, k=1)
+            d, j = tree.query(pts, k=1, workers=self.workers)
             val = d - self.radii[ids[j]]
             better = val < best
             best[better] = val[better]
@@ -75,7 +77,7 @@ class SolidDistance:
         k = min(8, len(ids))
         while todo.size:
             bound = float(best[todo].max()) + r_hi
-            d, j = tree.query(pts[todo], k=k, distance_upper_bound=bound)
+            d, j = tree.query(pts[todo], k=k, distance_upper_bound=bound, workers=self.workers)
             if k == 1:
                 d, j = d[:, None], j[:, None]
             found = np.isfinite(d)
