@@ -27,6 +27,10 @@ numerics:
   dt_safety: 0.4             # dt = dt_safety * PWaveTimeStep (rolling stiffness needs < 0.5)
   density_scaling: 1.0       # time-saving device: grain mass and weight x s (= kn / s); dt x sqrt(s)
   unload_steps: 0            # > 0: after a scaled deposit, halve s every this many steps down to 1, settle again
+  # final settling at the real density (after the unloading; unscaled runs get it too), docs/specimen.md:
+  final_dt_safety: 0.3       # dt = this * PWaveTimeStep: at the real density 0.6 PW grew unstable (quick GSD)
+  final_damping: 0.7         # local damping of the final settling only (the skeleton is already formed)
+  rattler_quench_every: 20   # steps; unsupported grains keep only their downward velocity (0 = off)
 
 specimen:
   box_side: 0.30             # m, square box (paper: 30 cm x 30 cm cube)

@@ -102,7 +102,9 @@ def main():
         "equilibrium": eq,
         "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_deposit=state["dt_deposit"],
                             dt_safety=params["numerics"]["dt_safety"],
-                            unloaded_to_real_density="final_equilibrium" in state,
+                            unloaded_to_real_density="final_equilibrium" in state
+                            and params["numerics"]["density_scaling"] > 1.0,
+                            final_stage=state.get("final_stage"),
                             unload_steps_per_halving=params["numerics"]["unload_steps"],
                             deposit_steps=state["deposit_steps"],
                             steps_after_deposit=int(O.iter) - state["deposit_steps"]),

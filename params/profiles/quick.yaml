@@ -11,11 +11,11 @@ specimen:
   note: "12 cm cube (6.3 Dmax) instead of 30 cm; fines below 4.2 mm removed as in the paper profile"
 numerics:
   density_scaling: 200.0
-  # No unloading here: on this profile the unloading (5000 steps/halving) reached the real density but
-  # did not meet the criterion within 20 min (kinetic-energy ratio stuck near 4e-4). Without it the
-  # smoke study measured: porosity unchanged, coordination number +6 % (beyond the seed scatter).
-  unload_steps: 0
-  dt_safety: 0.6             # as validated with the device in the study
+  # then unload to the real density and settle there with the final-stage settings of base.yaml
+  # (dt 0.3 PW, damping 0.7, rattler quench): without those the real-density settling did not
+  # converge here (kinetic energy held by ~60 bouncing caged fines, dt 0.6 PW unstable).
+  unload_steps: 5000
+  dt_safety: 0.6             # deposit and unloading, as validated with the device in the study
 equilibrium:
   max_steps: 2000000
 run:

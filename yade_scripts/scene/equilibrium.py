@@ -203,14 +203,65 @@ def _eta(history, step_rate, eq):
     return f"<= {budget_steps / step_rate:.0f} s left (step budget)"
 
 
+RATTLER_QUENCH = "_scoria_rattler_quench"
+
+
+def _rattler_quench(grains, gravity):
+    """Free-flight quench of unsupported grains ("rattlers"): a grain whose contact forces do not
+    even carry half its weight (upward resultant < m |g| / 2, e.g. no contact at all, or light
+    touches it spins on) keeps only the downward part of its velocity and loses its spin. A grain
+    at rest always carries its full weight, so the quench never touches the static skeleton; it
+    only removes the bouncing of grains caged in it. Why: at the real density such a grain bounces
+    for ~100 ms of simulated time (restitution ~0.8 with local damping 0.2) while dt is ~4e-7 s,
+    i.e. ~3e5 steps; quenched, it simply falls onto the bottom of its cage."""
+    from yade import Vector3
+    gn = gravity.norm()
+    down = gravity / gn
+    for b in grains:
+        if -O.forces.f(b.id).dot(down) >= 0.5 * b.state.mass * gn:
+            continue
+        b.state.vel = down * max(float(b.state.vel.dot(down)), 0.0)
+        b.state.angVel = Vector3(0.0, 0.0, 0.0)
+
+
+def enter_final_stage(params):
+    """Settings of the final settling at the real density (params ``numerics``): O.dt =
+    final_dt_safety * PWaveTimeStep, NewtonIntegrator damping = final_damping, and every
+    rattler_quench_every steps (0 = never) the free-flight quench of rattlers. Idempotent, so a
+    resumed run re-applies it. Returns a one-line description for the log and meta.yaml."""
+    import __main__
+    from yade.wrapper import NewtonIntegrator, PyRunner
+    nm = params["numerics"]
+    O.dt = nm["final_dt_safety"] * utils.PWaveTimeStep()
+    gravity = None
+    for e in O.engines:
+        if isinstance(e, NewtonIntegrator):
+            e.damping = nm["final_damping"]
+            gravity = e.gravity
+    grains = [b for b in O.bodies if b is not None and b.dynamic and isinstance(b.shape, Sphere)]
+    setattr(__main__, RATTLER_QUENCH, lambda: _rattler_quench(grains, gravity))
+    engines = [e for e in O.engines if getattr(e, "label", "") != RATTLER_QUENCH]
+    every = int(nm["rattler_quench_every"])
+    if every > 0:
+        engines.append(PyRunner(command=RATTLER_QUENCH + "()", iterPeriod=every, label=RATTLER_QUENCH))
+    O.engines = engines
+    quench = (f"free-flight quench of unsupported grains every {every} steps" if every > 0
+              else "no rattler quench")
+    return (f"dt = {nm['final_dt_safety']:g} PWaveTimeStep ({O.dt:.3g} s), local damping "
+            f"{nm['final_damping']:g}, {quench}")
+
+
 def settle(params, state, ckpt, label="specimen"):
-    """Deposit to equilibrium. With density scaling s > 1 and numerics.unload_steps > 0, then
-    unload gradually to the real density (s halved every unload_steps steps, dt following
-    sqrt(s)) and settle again, so that contacts and overlaps are those of the real grains.
+    """Deposit to equilibrium, then (density scaling s > 1 with numerics.unload_steps > 0) unload
+    gradually to the real density (s halved every unload_steps steps, dt following sqrt(s)), then
+    settle again at the real density with the final-stage settings (``enter_final_stage``), so
+    that contacts and overlaps are those of the real grains. An unscaled run (s = 1) gets the same
+    final stage, so that device and reference differ only by the scaling. s > 1 with
+    unload_steps = 0 stops after the deposit (measured biased: +6 % coordination, docs/specimen.md).
 
     ``state`` (checkpointed) carries the stage: deposit -> unload -> final -> done, so a resumed
     run continues where it was. Returns the final equilibrium dict; ``state`` gets
-    deposit_equilibrium, deposit_steps, dt_deposit (and final_equilibrium)."""
+    deposit_equilibrium, deposit_steps, dt_deposit, final_stage (and final_equilibrium)."""
     from .builder import rescale_grain_density, set_time_step
     s = params["numerics"]["density_scaling"]
     per_stage = int(params["numerics"]["unload_steps"])
@@ -221,7 +272,8 @@ def settle(params, state, ckpt, label="specimen"):
         state["deposit_steps"] = int(O.iter)
         state["dt_deposit"] = float(O.dt)
         state["s_now"] = s
-        state["stage"] = "unload" if (s > 1.0 and per_stage > 0) else "done"
+        state["stage"] = ("unload" if per_stage > 0 else "done") if s > 1.0 else "final"
+        state["consecutive"] = 0
     if state["stage"] == "unload":
         print(f"[{label}] unloading from density x {state['s_now']:g} to the real density, "
               f"halving every {per_stage} steps", flush=True)
@@ -258,6 +310,8 @@ def settle(params, state, ckpt, label="specimen"):
         state["consecutive"] = 0
         state["stage"] = "final"
     if state["stage"] == "final":
+        state["final_stage"] = enter_final_stage(params)
+        print(f"[{label}] final settling at the real density: {state['final_stage']}", flush=True)
         state["final_equilibrium"] = run_to_equilibrium(
             params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} at real density")
         state["stage"] = "done"

@@ -42,13 +42,13 @@ def device(scaling, unload_steps):
             f"numerics.unload_steps={unload_steps}"]
 
 
-def run_one(sample, group, sets, seed, out_root):
+def run_one(sample, group, sets, seed, out_root, profile="smoke", extra=()):
     out = os.path.join(out_root, f"{sample}_{group}_seed{seed}")
     if os.path.isfile(os.path.join(out, "meta.yaml")):
         return out
     cmd = [sys.executable, os.path.join(ROOT, "yade_scripts", "launch.py"), "specimen",
-           "--sample", sample, "--profile", "smoke", "--out", out, "--seed", str(seed)]
-    for s in SMALL + sets:
+           "--sample", sample, "--profile", profile, "--out", out, "--seed", str(seed)]
+    for s in SMALL + list(extra) + sets:
         cmd += ["--set", s]
     t0 = time.time()
     print(f"[study] {group} seed {seed}: " + " ".join(cmd), flush=True)
@@ -67,15 +67,26 @@ def stats(values):
     return mean, sd
 
 
-def compare(rows_dev, rows_ref, n):
-    """{quantity: means, sds, difference, 2 se of the difference, within_scatter}."""
+def compare(rows_dev, rows_ref):
+    """{quantity: means, sds, n, difference, 2 se of the difference, within_scatter}.
+
+    Each group's own number of seeds is used; a group with a single seed has no sd of its own,
+    and then the other group's sd stands in for it (``sd_borrowed``: a stated assumption that the
+    seed scatter is the same with and without the device)."""
     out = {}
+    nd, nr = len(rows_dev), len(rows_ref)
     for q in ("domain_porosity", "core_porosity", "coordination_number", "max_rel_overlap",
               "wall_time_s", "particle_steps_per_s"):
         md, sd_d = stats([r[q] for r in rows_dev])
         mr, sd_r = stats([r[q] for r in rows_ref])
-        se2 = 2 * math.sqrt(sd_d ** 2 / n + sd_r ** 2 / n)
-        out[q] = {"device_mean": md, "device_sd": sd_d, "reference_mean": mr, "reference_sd": sd_r,
+        borrowed = None
+        if math.isnan(sd_r) and not math.isnan(sd_d):
+            sd_r, borrowed = sd_d, "reference"
+        elif math.isnan(sd_d) and not math.isnan(sd_r):
+            sd_d, borrowed = sd_r, "device"
+        se2 = 2 * math.sqrt(sd_d ** 2 / nd + sd_r ** 2 / nr)
+        out[q] = {"device_mean": md, "device_sd": sd_d, "device_n": nd, "reference_mean": mr,
+                  "reference_sd": sd_r, "reference_n": nr, "sd_borrowed": borrowed,
                   "difference": md - mr, "two_se_of_difference": se2,
                   "within_scatter": abs(md - mr) <= se2}
     return out
@@ -104,6 +115,14 @@ def main():
     ap.add_argument("--unload-steps", type=int, nargs="+", default=[5000],
                     help="steps per halving of the scaling when unloading (0 = no unloading)")
     ap.add_argument("--sample", default="sample1")
+    ap.add_argument("--profile", default="smoke",
+                    help="specimen profile of every group (quick: the reference takes ~1.5 h per seed)")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                    help="extra override for every group, e.g. specimen.truncate_below_mm=4.2")
+    ap.add_argument("--groups", nargs="+", default=None,
+                    help="run only these groups (e.g. to add device seeds while a reference runs)")
+    ap.add_argument("--reference-seeds", type=int, nargs="+", default=None,
+                    help="seeds of the unscaled reference (default: --seeds)")
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "studies", "density_scaling"))
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
@@ -112,29 +131,37 @@ def main():
         for u in a.unload_steps:
             groups[f"device_s{s:g}_unload{u}"] = device(s, u)
     rows = {g: [] for g in groups}
-    total = len(groups) * len(a.seeds)
+    ref_seeds = a.reference_seeds or a.seeds
+    jobs = [(seed, group) for seed in sorted(set(a.seeds) | set(ref_seeds)) for group in groups
+            if (not a.groups or group in a.groups)
+            and seed in (ref_seeds if group == "reference" else a.seeds)]
+    total = len(jobs)
     done = 0
     t0 = time.time()
-    for seed in a.seeds:
-        for group, sets in groups.items():
-            rows[group].append(measure(run_one(a.sample, group, sets, seed, a.out), seed))
-            done += 1
-            el = time.time() - t0
-            print(f"[study] {done}/{total} runs, {el:.0f} s elapsed, ~{el / done * (total - done):.0f} s "
-                  f"left (mean so far)", flush=True)
-    summary = {"sample": a.sample, "seeds": a.seeds, "small_profile": SMALL, "groups": groups,
+    for seed, group in jobs:
+        out = run_one(a.sample, group, groups[group], seed, a.out, a.profile, a.sets)
+        rows[group].append(measure(out, seed))
+        done += 1
+        el = time.time() - t0
+        print(f"[study] {done}/{total} runs, {el:.0f} s elapsed, ~{el / done * (total - done):.0f} s "
+              f"left (mean so far)", flush=True)
+    summary = {"sample": a.sample, "profile": a.profile, "extra_overrides": a.sets, "seeds": a.seeds,
+               "reference_seeds": ref_seeds,
+               "small_profile": SMALL, "groups": groups,
                "runs": rows, "comparison": {}}
-    n = len(a.seeds)
     for group, sets in groups.items():
-        if group == "reference":
+        if group == "reference" or not rows[group] or not rows["reference"]:
             continue
-        cmp_ = compare(rows[group], rows["reference"], n)
+        cmp_ = compare(rows[group], rows["reference"])
         summary["comparison"][group] = cmp_
-        print(f"\nsample {a.sample}, {n} seeds per group, mean +- sd over seeds: {' '.join(sets)} "
+        print(f"\nsample {a.sample}, profile {a.profile} {' '.join(a.sets)}: {len(rows[group])} device / "
+              f"{len(rows['reference'])} reference seeds, mean +- sd over seeds: {' '.join(sets)} "
               f"vs reference {' '.join(REFERENCE)}")
         print(f"{'quantity':22s} {'device':>20s} {'reference':>20s} {'diff':>9s} {'2 se(diff)':>10s}"
               f"  within scatter")
         for q, c in cmp_.items():
+            if c["sd_borrowed"] and q == "domain_porosity":
+                print(f"  (one {c['sd_borrowed']} seed: its sd is borrowed from the other group)")
             print(f"{q:22s} {c['device_mean']:12.4g} +- {c['device_sd']:<7.2g}{c['reference_mean']:12.4g}"
                   f" +- {c['reference_sd']:<7.2g}{c['difference']:9.3g} {c['two_se_of_difference']:10.3g}  "
                   f"{'yes' if c['within_scatter'] else 'NO'}")

@@ -1,0 +1,104 @@
+"""The final settling stage at the real density (scene/equilibrium.py ``enter_final_stage``).
+
+A YADE probe builds three grains over a floor: A resting on the floor (static, carries its
+weight), B in free flight moving up and sideways with spin, C falling freely. With the rattler
+quench every step, B must lose its upward and horizontal velocity and its spin, C must keep
+falling exactly as free fall says, and A must follow a trajectory bit-for-bit identical to the
+same run without the quench (the quench never touches a supported grain). Also: dt and damping
+are the final-stage ones, and entering the stage twice (a resumed run) leaves one quench engine.
+"""
+import pytest
+
+from conftest import ROOT, run_yade_probe
+
+PROBE = r'''
+import json, sys
+sys.path.insert(0, ROOT + "/yade_scripts")
+from yade import O, utils, Vector3
+from yade.wrapper import (CohFrictMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
+    Bo1_Box_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom6D, Ig2_Box_Sphere_ScGeom6D,
+    Ip2_CohFrictMat_CohFrictMat_CohFrictPhys, Law2_ScGeom6D_CohFrictPhys_CohesionMoment,
+    NewtonIntegrator)
+from scene import equilibrium as EQ
+
+r = 0.004
+mat = O.materials.append(CohFrictMat(young=1e7 / r, poisson=1.0, density=1780.0,
+                                     frictionAngle=0.61, momentRotationLaw=True, etaRoll=0.6,
+                                     isCohesive=False))
+O.bodies.append(utils.box((0, 0, -0.005), (0.2, 0.2, 0.005), fixed=True, material=mat))
+A = O.bodies.append(utils.sphere((0, 0, r), r, material=mat))
+B = O.bodies.append(utils.sphere((0.1, 0.1, 0.05), r, material=mat))
+C = O.bodies.append(utils.sphere((-0.1, -0.1, 0.08), r, material=mat))
+O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()]),
+             InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D(), Ig2_Box_Sphere_ScGeom6D()],
+                             [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()],
+                             [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True,
+                                                                        always_use_moment_law=True)]),
+             NewtonIntegrator(gravity=(0, 0, -9.81), damping=0.2)]
+O.dt = 0.4 * utils.PWaveTimeStep()
+for b in (B, C):                       # B and C hover until A is at rest on the floor
+    O.bodies[b].state.blockedDOFs = "xyzXYZ"
+O.run(20000, True)
+for b in (B, C):
+    O.bodies[b].state.blockedDOFs = ""
+O.bodies[B].state.vel = Vector3(0.1, -0.05, 0.5)
+O.bodies[B].state.angVel = Vector3(3.0, 0.0, 50.0)
+O.bodies[C].state.vel = Vector3(0.0, 0.0, -0.2)
+params = {"numerics": {"final_dt_safety": 0.3, "final_damping": 0.7, "rattler_quench_every": 1}}
+EQ.enter_final_stage(params)
+text = EQ.enter_final_stage(params)    # twice, as a resumed run does
+n_quench = sum(1 for e in O.engines if getattr(e, "label", "") == EQ.RATTLER_QUENCH)
+damping = [e.damping for e in O.engines if isinstance(e, NewtonIntegrator)][0]
+dt = O.dt
+O.saveTmp()
+steps = 200
+vC0 = O.bodies[C].state.vel[2]
+O.run(steps, True)
+def st(i):
+    s = O.bodies[i].state
+    return {"pos": list(s.pos), "vel": list(s.vel), "angVel": list(s.angVel)}
+with_q = {"A": st(A), "B": st(B), "C": st(C), "A_weight_carried": O.forces.f(A)[2] / (O.bodies[A].state.mass * 9.81)}
+O.loadTmp()
+O.engines = [e for e in O.engines if getattr(e, "label", "") != EQ.RATTLER_QUENCH]
+O.run(steps, True)
+without_q = {"A": st(A), "B": st(B)}
+print("PROBE_JSON " + json.dumps({"with": with_q, "without": without_q, "n_quench": n_quench,
+      "damping": damping, "dt": dt, "pwave": utils.PWaveTimeStep(), "text": text, "steps": steps,
+      "vC0": vC0}))
+'''
+
+
+@pytest.fixture(scope="module")
+def probe(tmp_path_factory):
+    return run_yade_probe(tmp_path_factory.mktemp("final_stage"), f"ROOT = {ROOT!r}\n", PROBE)
+
+
+@pytest.mark.yade
+def test_final_stage_settings_and_single_quench_engine(probe):
+    assert probe["n_quench"] == 1
+    assert probe["damping"] == pytest.approx(0.7)
+    assert probe["dt"] == pytest.approx(0.3 * probe["pwave"], rel=1e-12)
+    assert "every 1 steps" in probe["text"]
+
+
+@pytest.mark.yade
+def test_quench_stops_upward_and_sideways_flight_and_spin(probe):
+    b, free = probe["with"]["B"], probe["without"]["B"]
+    assert b["vel"][0] == 0.0 and b["vel"][1] == 0.0 and b["vel"][2] <= 0.0
+    assert b["angVel"] == [0.0, 0.0, 0.0]
+    assert free["vel"][2] > 0.3 and free["angVel"][2] > 10       # unquenched it was still flying up
+
+
+@pytest.mark.yade
+def test_quench_keeps_free_fall(probe):
+    c = probe["with"]["C"]
+    # damping acts on the weight in free fall: a = g (1 - 0.7) while falling (local damping)
+    expected = probe["vC0"] - 9.81 * (1 - 0.7) * probe["steps"] * probe["dt"]
+    assert c["vel"][2] == pytest.approx(expected, rel=1e-6)
+    assert c["vel"][0] == 0.0 and c["vel"][1] == 0.0
+
+
+@pytest.mark.yade
+def test_quench_never_touches_a_supported_grain(probe):
+    assert probe["with"]["A_weight_carried"] == pytest.approx(1.0, abs=0.05)
+    assert probe["with"]["A"] == probe["without"]["A"]            # bit-for-bit the same trajectory
