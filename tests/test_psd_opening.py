@@ -133,3 +133,107 @@ def test_every_ball_is_certified():
     assert np.all(exact >= rad * (1 - 1e-8))                          # void ball
     assert np.all(np.linalg.norm(centre - x, axis=1) <= rad * (1 + 1e-8))   # containing x
     assert np.all(P >= 2 * op.solid.rho(x) - 1e-12)
+
+
+def test_tangent_balls_closed_form_touches_all_four():
+    """Cramer's-rule tangent balls: both solutions externally tangent to the 4 spheres."""
+    from scoria.psd_opening import tangent_balls
+    rng = np.random.default_rng(7)
+    C = rng.uniform(0, 4, (500, 4, 3))
+    R = rng.uniform(0.2, 1.5, (500, 4))
+    c1, r1, c2, r2 = tangent_balls(C, R, both=True)
+    n_found = 0
+    for c, r in ((c1, r1), (c2, r2)):
+        ok = np.isfinite(r)
+        n_found += ok.sum()
+        gap = np.linalg.norm(c[ok][:, None] - C[ok], axis=2) - R[ok] - r[ok][:, None]
+        assert np.abs(gap).max() <= 1e-8 * (1 + r[ok].max())
+    assert n_found > 300
+    cs, rs = tangent_balls(C, R)                  # the smallest positive one
+    both = np.where(np.isnan(r1), np.inf, r1), np.where(np.isnan(r2), np.inf, r2)
+    want = np.minimum(*both)
+    fin = np.isfinite(want)
+    assert np.allclose(rs[fin], want[fin]) and np.all(np.isnan(rs[~fin]))
+
+
+def test_hull_weights_are_barycentric():
+    from scoria.psd_opening import _hull_weights
+    rng = np.random.default_rng(8)
+    n = rng.normal(size=(400, 4, 3))
+    n /= np.linalg.norm(n, axis=2, keepdims=True)
+    lam, ok = _hull_weights(n)
+    assert ok.all()
+    assert np.allclose(lam.sum(axis=1), 1.0)
+    assert np.allclose(np.einsum("mk,mkd->md", lam, n), 0.0, atol=1e-9)
+    # origin inside <=> on the inner side of every face (independent test)
+    inside = np.ones(len(n), bool)
+    for k in range(4):
+        f = np.delete(n, k, axis=1)
+        nrm = np.cross(f[:, 1] - f[:, 0], f[:, 2] - f[:, 0])
+        side_o = np.einsum("md,md->m", nrm, -f[:, 0])
+        side_v = np.einsum("md,md->m", nrm, n[:, k] - f[:, 0])
+        inside &= side_o * side_v > 0
+    assert np.array_equal(inside, np.all(lam >= 0, axis=1))
+    assert 0 < inside.sum() < len(n)
+
+
+def test_ballset_matches_brute_force_with_huge_outside_balls():
+    """Containment queries against all pairs, with the kind of balls a packing's hull makes
+    (few, enormous, centred far outside) next to many small ones."""
+    from scoria.psd_opening import BallSet
+    rng = np.random.default_rng(9)
+    small_c = rng.uniform(0, 10, (3000, 3))
+    small_r = rng.uniform(0.05, 1.5, 3000)
+    far_dir = rng.normal(size=(40, 3))
+    far_dir /= np.linalg.norm(far_dir, axis=1, keepdims=True)
+    far_r = 10.0 ** rng.uniform(1, 4, 40)
+    far_c = 5.0 + far_dir * (far_r + rng.uniform(-3, 1, 40))[:, None]   # some reach into the box
+    c = np.concatenate([small_c, far_c])
+    r = np.concatenate([small_r, far_r])
+    balls = BallSet(c, r)
+    for pts in (rng.uniform(2, 8, (700, 3)), rng.uniform(-2, 12, (700, 3))):
+        best, arg = balls.max_containing(pts)
+        d = np.linalg.norm(pts[:, None] - c[None], axis=2)
+        want = np.where(d <= r * (1 + 1e-12), r, -np.inf).max(axis=1)
+        assert np.array_equal(best, want)
+        hit = arg >= 0
+        assert np.all(np.linalg.norm(pts[hit] - c[arg[hit]], axis=1) <= r[arg[hit]] * (1 + 1e-12))
+    assert np.any(best > 10)                                            # the far balls mattered
+
+
+def test_two_threads_give_the_same_diameters():
+    c, r = rsa_packing(200, 8.0, 0.3, 1.2, 6)
+    op1 = Opening(c, r)
+    op2 = Opening(c, r, workers=2)
+    assert np.array_equal(op1.vertex_radii, op2.vertex_radii)
+    x = random_void_points(op1, [2.5] * 3, [5.5] * 3, 300, seed=6)
+    from scoria import psd_opening
+    chunk, psd_opening.CHUNK = psd_opening.CHUNK, 64                   # several chunks per thread
+    try:
+        assert np.array_equal(op1.diameters(x)[0], op2.diameters(x)[0])
+    finally:
+        psd_opening.CHUNK = chunk
+
+
+def test_wide_polydisperse_power_law_matches_brute_force():
+    """Radius ratio 10 with many small spheres (like the benchmark's n(r) ~ r^-2): vertex
+    balls far from Delaunay duality, hull balls, the r_limit cut; against brute force."""
+    rng = np.random.default_rng(11)
+    u = rng.uniform(size=900)
+    radii = np.sort(1.0 / (1.0 / 0.25 - u * (1.0 / 0.25 - 1.0 / 2.5)))[::-1]   # n(r) ~ r^-2
+    cs, rs = [], []
+    for rad in radii:
+        for _ in range(200):
+            p = rng.uniform(0, 10.0, 3)
+            if not cs or np.all(np.linalg.norm(np.asarray(cs) - p, axis=1) >= np.asarray(rs) + rad):
+                cs.append(p)
+                rs.append(rad)
+                break
+    c, r = np.asarray(cs), np.asarray(rs)
+    op = Opening(c, r)
+    assert op.vertex_radii.max() <= np.linalg.norm(c.max(axis=0) - c.min(axis=0))
+    x = random_void_points(op, [3.5] * 3, [6.5] * 3, 200, seed=11)
+    P = op.diameters(x)[0] / 2
+    lo, hi = brute_force_bounds(c, r, x, [1.5] * 3, [8.5] * 3, 0.05)
+    assert np.all(P >= lo - 1e-9), (lo - P).max()
+    assert np.all(P <= hi + 1e-9), (P - hi).max()

@@ -600,9 +600,10 @@ class Opening:
             # Balls tangent to 4 of the 6 spheres nearest to the point or to its best ball
             # through it: they catch local maxima of rho that contain x but that no
             # tetrahedron seed reached (polydisperse packings).
-            for start in (x, c):
+            for start, near in ((x, nb), (c, None)):
                 fin = np.all(np.isfinite(start), axis=1)
-                vr, vc = _tangent_containing(solid, start[fin], x[fin])
+                vr, vc = _tangent_containing(solid, start[fin], x[fin], r[fin],
+                                             nb=None if near is None else near[fin])
                 full = np.full(len(x), -np.inf)
                 full[fin] = vr
                 gain = full > r
@@ -621,23 +622,31 @@ class Opening:
         return 2.0 * r, cen
 
 
-def _tangent_containing(solid, start, x, n_near=12):
+def _tangent_containing(solid, start, x, above, n_near=12, nb=None):
     """Largest ball tangent to 4 of the 6 spheres nearest to ``start`` that is empty (over
-    the ``n_near`` nearest) and contains x: radii (n,) (-inf if none) and centres (n, 3)."""
+    the ``n_near`` nearest, ids ``nb`` if given), contains x and has a radius > ``above``
+    (n,) m: radii (n,) (-inf if none) and centres (n, 3)."""
     n = len(x)
     if n == 0:
         return np.zeros(0), np.zeros((0, 3))
-    nb = solid.nearest(start, n_near)
+    if nb is None:
+        nb = solid.nearest(start, n_near)
+    nb = nb[:, :n_near]
     six = nb[:, :6][:, _QUADS6]
     c1, r1, c2, r2 = tangent_balls(solid.centres[six].reshape(-1, 4, 3),
                                    solid.radii[six].reshape(-1, 4), both=True)
     cc = np.stack([c1, c2], axis=1).reshape(n, -1, 3)
     rr = np.stack([r1, r2], axis=1).reshape(n, -1)
-    dd = (np.linalg.norm(cc[:, :, None, :] - solid.centres[nb][:, None], axis=3)
-          - solid.radii[nb][:, None]).min(axis=2)
+    # cheap tests first (bigger than the best so far, contains x); emptiness only for those
+    dx = cc - x[:, None]
     with np.errstate(invalid="ignore"):
-        ok = np.isfinite(rr) & (dd >= rr * (1 - 1e-9)) & \
-            (np.linalg.norm(cc - x[:, None], axis=2) <= rr * (1 - CERT_TOL))
+        cand = np.isfinite(rr) & (rr > above[:, None]) & \
+            (np.einsum("nqd,nqd->nq", dx, dx) <= (rr * (1 - CERT_TOL)) ** 2)
+    i, q = np.nonzero(cand)
+    diff = cc[i, q][:, None, :] - solid.centres[nb[i]]
+    dd = (np.sqrt(np.einsum("mkd,mkd->mk", diff, diff)) - solid.radii[nb[i]]).min(axis=1)
+    ok = np.zeros_like(cand)
+    ok[i, q] = dd >= rr[i, q] * (1 - 1e-9)
     val = np.where(ok, rr, -np.inf)
     k = val.argmax(axis=1)
     return val[np.arange(n), k], cc[np.arange(n), k]
