@@ -14,13 +14,18 @@ best ball is one of two kinds:
 
 A. x lies strictly inside it: then c is a local maximum of rho, i.e. a vertex of the
    additively weighted (Apollonius) Voronoi diagram, a ball tangent to 4 spheres. The
-   vertices are computed once for the whole packing: one Apollonius 4-sphere tangency
-   problem per Delaunay tetrahedron of the centres (closed form: 3 linear equations and a
-   quadratic), then up to two ascent steps (re-solve with the 4 spheres nearest to the
-   current centre) so that polydisperse packings, whose Apollonius diagram is not dual to
-   the Delaunay triangulation, still reach the true local maxima. Each ball's radius is
-   then ``rho(c)`` recomputed exactly. ``P_A(x)`` = largest vertex ball containing x
-   (k-d trees per radius class).
+   vertices are computed once for the whole packing, from one seed per tetrahedron of the
+   regular (power-weighted) triangulation of the spheres: the Apollonius 4-sphere tangency
+   problem of the tetrahedron (closed form: 3 linear equations by Cramer's rule and a
+   quadratic). Seeds that are not already local maxima climb: up to 4 ascent steps (best
+   ball tangent to 4 of the 6 spheres nearest to the current centre), then a walk along
+   the Apollonius edges (release the sphere whose barycentric weight is negative, grow
+   until a new sphere touches), because for polydisperse packings the Apollonius diagram
+   is dual to neither triangulation. Seeds that reach the same centre are stepped once; no
+   step is taken to a radius above the bounding-box diagonal of the centres (no local
+   maximum is bigger: it lies in the hull of its 4 centres). Each ball's radius is then
+   ``rho(c)`` recomputed exactly. ``P_A(x)`` = largest vertex ball containing x (k-d trees
+   per radius class; classes with no ball reaching the points' bounding box are skipped).
 
 B. x lies on its boundary. Invert space about x (``y = (c - x)/|c - x|^2``): balls through
    x become half-spaces, sphere i becomes the ball of centre ``b_i = d_i/p_i`` and radius
@@ -54,7 +59,7 @@ import itertools
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-from scipy.spatial import Delaunay, cKDTree
+from scipy.spatial import ConvexHull, Delaunay, cKDTree
 
 from .progress import Progress
 from .psd_solid import SolidDistance
@@ -210,12 +215,23 @@ class BallSet:
         return best, arg
 
 
-def vertex_balls(solid, tri=None, progress_stream=None):
-    """Local maxima of rho (Apollonius vertices): centres (m, 3), exact radii (m,), per
-    Delaunay tetrahedron of the sphere centres (``tri``: scipy Delaunay, built if None)."""
-    if tri is None:
-        tri = Delaunay(solid.centres)
-    S = tri.simplices
+def regular_simplices(solid):
+    """Tetrahedra (m, 4) of the regular (power-weighted Delaunay) triangulation of the
+    spheres: the lower convex hull of the centres lifted to ``|c|^2 - r^2`` (qhull).
+
+    Its empty tangent balls are Apollonius vertices far more often than those of the plain
+    Delaunay triangulation of the centres when the radii differ (measured on the benchmark
+    packing: 1.7x as many, and fewer seeds to walk uphill)."""
+    c = solid.centres - solid.centres.mean(axis=0)
+    lift = np.concatenate([c, (np.einsum("ij,ij->i", c, c) - solid.radii ** 2)[:, None]], axis=1)
+    hull = ConvexHull(lift, qhull_options="Qt Qbb Qc")
+    return hull.simplices[hull.equations[:, 3] < 0]
+
+
+def vertex_balls(solid, simplices=None, progress_stream=None):
+    """Local maxima of rho (Apollonius vertices): centres (m, 3), exact radii (m,), one seed
+    per tetrahedron of ``simplices`` (m, 4) sphere ids (default :func:`regular_simplices`)."""
+    S = regular_simplices(solid) if simplices is None else np.asarray(simplices)
     cen, r = tangent_balls(solid.centres[S], solid.radii[S])
     # Every local maximum of rho lies in the convex hull of its 4 sphere centres, hence in
     # their bounding box, so its radius is below the box diagonal: bigger balls (the flat
@@ -244,7 +260,7 @@ def vertex_balls(solid, tri=None, progress_stream=None):
         prog.update(len(ii))
     if progress_stream is not None:
         prog.done()
-    return cen, rho, tri
+    return cen, rho
 
 
 def _radius_limit(solid):
@@ -532,7 +548,8 @@ class Opening:
         self.solid = SolidDistance(centres, radii, workers=self.workers)
         if len(self.solid.radii) < 5:
             raise ValueError("the opening needs at least 5 spheres (one Delaunay tetrahedron)")
-        vc, vr, self.tri = vertex_balls(self.solid, progress_stream=progress_stream)
+        vc, vr = vertex_balls(self.solid, progress_stream=progress_stream)
+        self._tri = None
         # the point loop parallelises over chunks instead of inside each query
         self.solid.workers = 1
         # Many seeds climb to the same vertex: keep one ball per centre (the containment
@@ -545,6 +562,14 @@ class Opening:
         self.vertices = BallSet(vc, vr)
         ext = self.solid.centres.max(axis=0) - self.solid.centres.min(axis=0)
         self.cap = float(np.linalg.norm(ext) + 2 * self.solid.r_max) if cap is None else float(cap)
+
+    @property
+    def tri(self):
+        """Delaunay triangulation of the sphere centres (scipy), built on first use (the
+        intrusion's cell graph)."""
+        if self._tri is None:
+            self._tri = Delaunay(self.solid.centres)
+        return self._tri
 
     def diameters(self, points, progress=None):
         """P(x) (m) for void points (n, 3); also the best ball: centres (n, 3), radii (n,)."""
