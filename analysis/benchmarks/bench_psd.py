@@ -1,20 +1,28 @@
 """Benchmark of the exact pore size distribution (issue 6): speed, memory, voxel ratio.
 
 Packing: ~90,000 non-overlapping spheres in a 30 cm cube, radii 0.425-9.5 mm drawn from a
-truncated power law n(r) ~ r^-2 (solid fraction ~0.25), placed by batched random
+truncated power law n(r) ~ r^-2 (solid fraction ~0.27), placed by batched random
 sequential addition, largest first (each candidate is checked against the placed spheres
 with a k-d tree and against the rest of its batch). Then:
 
-1. build the opening structure (Delaunay, Apollonius vertex balls), time it;
-2. P(x) for N void points (default 10^6) uniform in the central 24 cm cube: points/s and
-   peak memory (target < 60 s, < 4 GiB);
-3. on a 2 cm sub-cube, the same points by the voxel local-thickness method (48 radii) at
-   h = Dmin/2 and Dmin/4: time ratio voxel/exact and the voxel error (mean |P_vox - P|), with the
-   voxel cost needed to reach the exact method's tolerance extrapolated as h^-3.
+1. build the opening structure (regular triangulation, Apollonius vertex balls), timed
+   apart from the points (``build_s``; ``triangulation_s`` is the qhull part of it);
+2. P(x) for N void points (default 10^6) uniform in the central 24 cm cube: points/s, total
+   time build + 10^6 points (measured when N = 10^6, else extrapolated from the rate and
+   labelled so), peak memory (target: total < 60 s, < 4 GiB). With ``--workers 2`` the
+   single-core rate is measured first on the first ``--single-points`` points (same
+   results required) so both are reported;
+3. voxel local thickness (scipy EDT, one radius per h/2) on the central 2 cm cube at h = Dmin/2,
+   Dmin/3, Dmin/4, each against the exact P of the same points: the mean |P_vox - P| is fitted
+   as err = k h^alpha and the voxel time as t ~ h^-4 (voxels x radii), which gives the
+   EXTRAPOLATED voxel time and memory at the h where its mean error would equal the exact
+   method's stated tolerance (1e-3 Dmin); the exact time on the sub-cube counts its share
+   of the build (by point count, as the build is shared by all points).
 
 Progress lines with ETA on stderr; the JSON result is written only at the end (atomically):
 Ctrl-C leaves no partial output. Run:
-    .venv/bin/python analysis/benchmarks/bench_psd.py [--points N] [--json OUT.json]
+    .venv/bin/python analysis/benchmarks/bench_psd.py [--points N] [--spheres N] [--workers W]
+        [--json OUT.json]
 """
 import argparse
 import json
@@ -31,7 +39,8 @@ from scoria.atomic import write_json  # noqa: E402
 from scoria.domain import Box  # noqa: E402
 from scoria.progress import Progress  # noqa: E402
 from scoria.psd import sample_void_points  # noqa: E402
-from scoria.psd_opening import Opening  # noqa: E402
+from scoria.psd_opening import Opening, regular_simplices  # noqa: E402
+from scoria.psd_solid import SolidDistance  # noqa: E402
 from scoria.psd_voxel import VoxelOpening  # noqa: E402
 
 
@@ -81,61 +90,115 @@ def peak_gib():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2 ** 20
 
 
+#: the exact method's stated tolerance for the voxel comparison, in units of Dmin
+TOLERANCE_DMIN = 1e-3
+
+
+def timed_diameters(op, pts, label):
+    t = time.monotonic()
+    prog = Progress(len(pts), label, unit="points")
+    P = op.diameters(pts, progress=prog)[0]
+    prog.done()
+    return P, time.monotonic() - t
+
+
+def voxel_comparison(op, C, R, centre, seed, build_share_s):
+    """Voxel local thickness against the exact P on a 2 cm sub-cube (see module doc, 3.)."""
+    lo, hi = np.full(3, centre - 0.01), np.full(3, centre + 0.01)
+    xs, _, _ = sample_void_points(op.solid, Box(lo, hi), 10000, seed=seed + 1)
+    t = time.monotonic()
+    Ps = op.diameters(xs)[0]
+    t_exact = time.monotonic() - t + build_share_s * len(xs)
+    dmin = 2 * R.min()
+    rows = []
+    for div in (2, 3, 4):
+        h = dmin / div
+        t = time.monotonic()
+        vo = VoxelOpening(C, R, lo, hi, h=h, pad=float(Ps.max()) / 2 + h)
+        Pv = vo.diameters(xs)
+        tv = time.monotonic() - t
+        err = float(np.mean(np.abs(Pv - Ps)))
+        rows.append({"h": h, "voxels": vo.n_voxels, "time_s": tv, "mean_abs_error_over_dmin": err / dmin,
+                     "ratio_voxel_over_exact": tv / t_exact})
+        print(f"voxel h = Dmin/{div}: {vo.n_voxels:.3g} voxels, {tv:.1f} s vs exact {t_exact:.2f} s "
+              f"(ratio {tv / t_exact:.1f}); mean |P_vox - P| = {err / dmin:.3f} Dmin", file=sys.stderr)
+    hs = np.log([r["h"] for r in rows])
+    errs = np.log([r["mean_abs_error_over_dmin"] for r in rows])
+    alpha, logk = np.polyfit(hs, errs, 1)
+    out = {"exact_time_s": t_exact, "exact_points": len(xs), "rows": rows, "error_fit_alpha": float(alpha)}
+    if alpha > 0:
+        h_eq = float(np.exp((np.log(TOLERANCE_DMIN) - logk) / alpha))
+        last = rows[-1]
+        scale = last["h"] / h_eq
+        out.update(h_equal_accuracy=h_eq, extrapolated=True,
+                   voxel_time_equal_accuracy_s=last["time_s"] * scale ** 4,
+                   voxel_memory_equal_accuracy_gib=last["voxels"] * scale ** 3 * 3 * 8 / 2 ** 30,
+                   ratio_equal_accuracy=last["time_s"] * scale ** 4 / t_exact)
+        print(f"voxel at equal accuracy ({TOLERANCE_DMIN:g} Dmin), EXTRAPOLATED from err ~ h^{alpha:.2f} "
+              f"and time ~ h^-4: h = {h_eq * 1e6:.3g} um, ~{out['voxel_time_equal_accuracy_s']:.2g} s, "
+              f"~{out['voxel_memory_equal_accuracy_gib']:.2g} GiB, ratio voxel/exact "
+              f"~{out['ratio_equal_accuracy']:.2g}", file=sys.stderr)
+    else:
+        out.update(extrapolated=False)
+        print("voxel error does not fall with h here: no equal-accuracy extrapolation", file=sys.stderr)
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--points", type=float, default=1e6)
     ap.add_argument("--spheres", type=int, default=90_000)
+    ap.add_argument("--workers", type=int, default=1, help="threads (1 = single core)")
+    ap.add_argument("--single-points", type=float, default=1e5,
+                    help="points for the single-core rate when --workers > 1")
+    ap.add_argument("--no-voxel", action="store_true")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", default=None)
     a = ap.parse_args(argv)
-    out = {"spheres_asked": a.spheres}
+    edge = 0.30 * (a.spheres / 90_000) ** (1 / 3)             # same solid fraction
+    out = {"spheres_asked": a.spheres, "edge_m": edge, "workers": a.workers,
+           "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "load_avg_start": os.getloadavg()}
     t = time.monotonic()
-    C, R = rsa(a.spheres, 0.30, 0.425e-3, 9.5e-3, seed=a.seed)
-    out.update(n_spheres=len(R), solid_fraction=float((4 / 3 * np.pi * R ** 3).sum() / 0.30 ** 3),
+    C, R = rsa(a.spheres, edge, 0.425e-3, 9.5e-3, seed=a.seed)
+    out.update(n_spheres=len(R), solid_fraction=float((4 / 3 * np.pi * R ** 3).sum() / edge ** 3),
                packing_s=time.monotonic() - t)
     print(f"packing: {len(R)} spheres, solid fraction {out['solid_fraction']:.3f}, "
           f"{out['packing_s']:.1f} s", file=sys.stderr)
     t = time.monotonic()
-    op = Opening(C, R, progress_stream=sys.stderr)
+    regular_simplices(SolidDistance(C, R))
+    out["triangulation_s"] = time.monotonic() - t
+    t = time.monotonic()
+    op = Opening(C, R, progress_stream=sys.stderr, workers=a.workers)
     out["build_s"] = time.monotonic() - t
-    print(f"opening structure: {len(op.vertex_radii)} vertex balls in {out['build_s']:.1f} s", file=sys.stderr)
-    cmc = Box([0.03] * 3, [0.27] * 3)
+    out["n_vertex_balls"] = len(op.vertex_radii)
+    print(f"opening structure: {len(op.vertex_radii)} vertex balls in {out['build_s']:.1f} s "
+          f"(of which the regular triangulation ~{out['triangulation_s']:.1f} s)", file=sys.stderr)
+    cmc = Box([0.1 * edge] * 3, [0.9 * edge] * 3)
     n = int(a.points)
     pts, tried, found = sample_void_points(op.solid, cmc, n, seed=a.seed)
-    t = time.monotonic()
-    prog = Progress(len(pts), "P(x)", unit="points")
-    P = op.diameters(pts, progress=prog)[0]
-    prog.done()
-    dt = time.monotonic() - t
-    out.update(n_points=len(pts), points_s=dt, points_per_s=len(pts) / dt,
-               total_s=out["build_s"] + dt, peak_memory_gib=peak_gib(),
+    if a.workers > 1:
+        m = min(n, int(a.single_points))
+        op.workers = 1
+        P1, dt1 = timed_diameters(op, pts[:m], "P(x) single core")
+        op.workers = a.workers
+        out.update(single_core_points=m, single_core_points_per_s=m / dt1)
+    P, dt = timed_diameters(op, pts, f"P(x) {a.workers} thread(s)")
+    if a.workers > 1:
+        out["threads_equal_single_core"] = bool(np.array_equal(P1, P[:len(P1)]))
+    rate = len(pts) / dt
+    total_1e6 = out["build_s"] + 1e6 / rate
+    out.update(n_points=len(pts), points_s=dt, points_per_s=rate, total_1e6_s=total_1e6,
+               total_1e6_extrapolated=len(pts) != 1_000_000, peak_memory_gib=peak_gib(),
                mean_P_over_dmax=float(P.mean() / (2 * R.max())))
-    print(f"P(x): {len(pts)} points in {dt:.1f} s = {len(pts) / dt:.0f} points/s; build + points "
-          f"{out['total_s']:.1f} s (target 60 s); peak memory {out['peak_memory_gib']:.2f} GiB (target 4)",
-          file=sys.stderr)
-    # voxel comparison on a sub-cube
-    lo, hi = np.array([0.14] * 3), np.array([0.16] * 3)
-    sub = Box(lo, hi)
-    xs, _, _ = sample_void_points(op.solid, sub, 10000, seed=a.seed + 1)
-    t = time.monotonic()
-    Ps = op.diameters(xs)[0]
-    t_exact = time.monotonic() - t + out["build_s"] * (len(xs) / len(pts))
-    out["voxel"] = []
-    dmin = 2 * R.min()
-    for h in (dmin / 2, dmin / 4):
-        t = time.monotonic()
-        vo = VoxelOpening(C, R, lo, hi, h=h, pad=float(Ps.max()) / 2 + h, n_levels=48)
-        Pv = vo.diameters(xs)
-        tv = time.monotonic() - t
-        err = float(np.mean(np.abs(Pv - Ps)))
-        row = {"h": h, "voxels": vo.n_voxels, "time_s": tv, "exact_time_s": t_exact,
-               "ratio_voxel_over_exact": tv / t_exact, "mean_abs_error_over_dmin": err / dmin,
-               "voxel_time_for_exact_tolerance_s": tv * (err / (1e-3 * dmin)) ** 3}
-        out["voxel"].append(row)
-        print(f"voxel h = {h * 1e3:.3f} mm: {vo.n_voxels:.3g} voxels, {tv:.1f} s vs exact {t_exact:.2f} s "
-              f"(ratio {tv / t_exact:.1f}); mean |P_vox - P| = {err / dmin:.3f} Dmin; "
-              f"reaching 1e-3 Dmin would take ~{row['voxel_time_for_exact_tolerance_s']:.2g} s", file=sys.stderr)
+    how = "extrapolated from the rate" if out["total_1e6_extrapolated"] else "measured"
+    print(f"P(x): {len(pts)} points in {dt:.1f} s = {rate:.0f} points/s"
+          + (f" ({a.workers} threads; single core {out['single_core_points_per_s']:.0f}/s)" if a.workers > 1 else "")
+          + f"; build + 1e6 points {total_1e6:.1f} s ({how}; target 60 s); peak memory "
+          f"{out['peak_memory_gib']:.2f} GiB (target 4)", file=sys.stderr)
+    if not a.no_voxel:
+        out["voxel"] = voxel_comparison(op, C, R, edge / 2, a.seed, out["build_s"] / len(pts))
     out["peak_memory_gib"] = peak_gib()
+    out["load_avg_end"] = os.getloadavg()
     print(json.dumps(out, indent=1))
     if a.json:
         write_json(a.json, out)
