@@ -48,6 +48,10 @@ def test_smoke_specimen(smoke_specimen, sample):
     if ts["density_scaling"] > 1 and meta["params"]["numerics"]["unload_steps"] > 0:
         assert ts["unloaded_to_real_density"] is True and ts["steps_after_deposit"] > 0
         assert meta["deposit_equilibrium"]["met"] is True
+        # the final settling at the real density ran with its own settings (docs/specimen.md)
+        nm = meta["params"]["numerics"]
+        assert f"dt = {nm['final_dt_safety']:g} PWaveTimeStep" in ts["final_stage"]
+        assert ts["dt"] < ts["dt_deposit"] / (ts["density_scaling"] ** 0.5) * 1.001
     # every sphere inside the box (walls may be indented by the contact overlap, < 1 % of r)
     lo, hi = np.array(meta["box"]["min"]), np.array(meta["box"]["max"])
     assert np.all(x - r[:, None] >= lo - 0.01 * r[:, None])
