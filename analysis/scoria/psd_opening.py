@@ -76,7 +76,9 @@ N_POLISH_ROUNDS = 3
 CHUNK = 4096
 #: the 15 ways to pick 4 of 6 spheres
 _QUADS6 = np.array(list(itertools.combinations(range(6), 4)))
-VERTEX_CHUNK = 20000
+VERTEX_CHUNK = 100000
+#: balls per vectorised ascent / walk step (bounds the temporary arrays, ~4 kB per ball)
+STEP_CHUNK = 20000
 #: classes with at most this many balls near the query points are checked by brute force
 BRUTE_BALLS = 32
 
@@ -315,40 +317,97 @@ def _same_centre(cen, scale):
     return first, inv.reshape(-1)
 
 
+def _grouped_steps(step, solid, cen, rho, active, r_limit, *args):
+    """Apply ``step`` (a deterministic function of the centre) once per group of equal
+    centres among ``active``, in chunks of STEP_CHUNK; move the balls that went uphill.
+    Returns the indices of the moved balls."""
+    first, group = _same_centre(cen[active], 1e-9 * solid.radii.min())
+    rep = active[first]
+    new_c = np.full((len(rep), 3), np.nan)
+    new_r = np.full(len(rep), -np.inf)
+    for s0 in range(0, len(rep), STEP_CHUNK):
+        sl = slice(s0, s0 + STEP_CHUNK)
+        new_c[sl], new_r[sl] = step(solid, cen[rep[sl]], rho[rep[sl]], r_limit, *args)
+    up = ((new_r > rho[rep] * (1 + 1e-12)) & (new_r <= r_limit))[group]
+    moved = active[up]
+    cen[moved], rho[moved] = new_c[group[up]], new_r[group[up]]
+    return moved
+
+
+def _ascent_step(solid, c, rho_c, r_limit):
+    """Best ball tangent to 4 of the 6 spheres nearest to each centre (by rho over the 12
+    nearest, then exactly): centres (m, 3), exact radii (m,) (-inf where none)."""
+    nb = solid.nearest(c, 12)
+    six = nb[:, :6]
+    Cq = solid.centres[six[:, _QUADS6]]                         # (g, 15, 4, 3)
+    Rq = solid.radii[six[:, _QUADS6]]
+    c2, r2 = tangent_balls(Cq.reshape(-1, 4, 3), Rq.reshape(-1, 4))
+    c2 = c2.reshape(len(c), -1, 3)
+    diff = c2[:, :, None, :] - solid.centres[nb][:, None]
+    dd = np.sqrt(np.einsum("gqkd,gqkd->gqk", diff, diff)) - solid.radii[nb][:, None]
+    approx = np.where(np.all(np.isfinite(c2), axis=2), dd.min(axis=2), -np.inf)
+    k = approx.argmax(axis=1)
+    cb = c2[np.arange(len(c)), k]
+    okc = np.isfinite(approx[np.arange(len(c)), k]) & _may_be_below(solid, cb, r_limit)
+    rho2 = np.full(len(c), -np.inf)
+    rho2[okc] = solid.rho(cb[okc])
+    return cb, rho2
+
+
 def ascend(solid, cen, rho, r_limit=np.inf):
     """Move balls (centres (m, 3), exact radii rho (m,)) uphill in rho to local maxima
     (steps to radii above ``r_limit`` (m), which no local maximum has, are not taken)."""
     cen = cen.copy()
     rho = rho.copy()
-    scale = 1e-9 * solid.radii.min()
     # Ascent: from the current centre, every 4 of its 6 nearest spheres gives a tangent
     # ball; the best one (by rho over the 12 nearest, then exactly) replaces the current.
-    # Only balls that moved in the previous step are stepped again (the step is a
-    # deterministic function of the centre), one per group of equal centres.
+    # Only balls that moved in the previous step are stepped again.
     active = np.arange(len(cen))
     for _ in range(N_VERTEX_ASCENT):
         if not active.size:
             break
-        first, group = _same_centre(cen[active], scale)
-        rep = active[first]
-        nb = solid.nearest(cen[rep], 12)
-        six = nb[:, :6]
-        Cq = solid.centres[six[:, _QUADS6]]                     # (g, 15, 4, 3)
-        Rq = solid.radii[six[:, _QUADS6]]
-        c2, r2 = tangent_balls(Cq.reshape(-1, 4, 3), Rq.reshape(-1, 4))
-        c2 = c2.reshape(len(rep), -1, 3)
-        diff = c2[:, :, None, :] - solid.centres[nb][:, None]
-        dd = np.sqrt(np.einsum("gqkd,gqkd->gqk", diff, diff)) - solid.radii[nb][:, None]
-        approx = np.where(np.all(np.isfinite(c2), axis=2), dd.min(axis=2), -np.inf)
-        k = approx.argmax(axis=1)
-        cb = c2[np.arange(len(rep)), k]
-        okc = np.isfinite(approx[np.arange(len(rep)), k]) & _may_be_below(solid, cb, r_limit)
-        rho2 = np.full(len(rep), -np.inf)
-        rho2[okc] = solid.rho(cb[okc])
-        up = ((rho2 > rho[rep] * (1 + 1e-12)) & (rho2 <= r_limit))[group]
-        cen[active[up]], rho[active[up]] = cb[group[up]], rho2[group[up]]
-        active = active[up]
+        active = _grouped_steps(_ascent_step, solid, cen, rho, active, r_limit)
     return _vertex_walk(solid, cen, rho, r_limit)
+
+
+def _walk_step(solid, c, rho_c, r_limit, n_cand):
+    """One step of :func:`_vertex_walk` per centre: new centres (m, 3) and exact radii (m,)
+    (-inf where the ball is at a local maximum or cannot move)."""
+    new_c = np.full((len(c), 3), np.nan)
+    new_r = np.full(len(c), -np.inf)
+    nb = solid.nearest(c, n_cand)
+    Q = nb[:, :4]
+    lam, okm = _hull_weights(_unit_directions(solid, c, Q))
+    at_max = okm & np.all(lam >= -1e-9, axis=1)
+    move = np.nonzero(okm & ~at_max)[0]
+    if not move.size:
+        return new_c, new_r
+    l = np.nanargmin(lam[move], axis=1)
+    keep_mask = np.ones((len(move), 4), bool)
+    keep_mask[np.arange(len(move)), l] = False
+    three = Q[move][keep_mask].reshape(-1, 3)
+    released = Q[move, l]
+    cand = nb[move, 4:]                                       # (k, n_cand - 4)
+    kq = cand.shape[1]
+    quad = np.concatenate([np.repeat(three[:, None], kq, axis=1), cand[..., None]], axis=2)
+    c1, r1, c2, r2 = tangent_balls(solid.centres[quad].reshape(-1, 4, 3),
+                                   solid.radii[quad].reshape(-1, 4), both=True)
+    cc = np.stack([c1, c2], axis=1).reshape(len(move), kq * 2, 3)
+    rr = np.stack([r1, r2], axis=1).reshape(len(move), kq * 2)
+    r0 = rho_c[move][:, None]
+    away = np.einsum("kmd,kd->km", cc - c[move][:, None],
+                     solid.centres[released] - c[move]) < 0
+    good = np.isfinite(rr) & (rr > r0 * (1 + 1e-9)) & away
+    rr_g = np.where(good, rr, np.inf)
+    j = rr_g.argmin(axis=1)
+    rbest = rr_g[np.arange(len(move)), j]
+    idx = np.nonzero(np.isfinite(rbest))[0]
+    cnew = cc[idx, j[idx]]
+    near = _may_be_below(solid, cnew, r_limit)
+    exact = np.full(len(idx), -np.inf)
+    exact[near] = solid.rho(cnew[near])
+    new_c[move[idx]], new_r[move[idx]] = cnew, exact
+    return new_c, new_r
 
 
 def _vertex_walk(solid, cen, rho, r_limit=np.inf, max_steps=30, n_cand=16):
@@ -359,56 +418,16 @@ def _vertex_walk(solid, cen, rho, r_limit=np.inf, max_steps=30, n_cand=16):
     sphere with the most negative lambda is released and the ball grows along the edge of
     the 3 others until a new sphere touches it: the smallest tangent radius above the
     current one among the ``n_cand`` nearest spheres, on the side away from the released one.
-    A step to a radius above ``r_limit`` (m) is not taken: no maximum lies beyond it.
+    A step to a radius above ``r_limit`` (m) is not taken: no maximum lies beyond it. Walks
+    that meet at the same centre are stepped once.
     """
-    if len(cen) > 1:
-        first, group = _same_centre(cen, 1e-9 * solid.radii.min())
-        if len(first) < len(cen):
-            c1, r1 = _vertex_walk(solid, cen[first], rho[first], r_limit, max_steps, n_cand)
-            return c1[group], r1[group]
     cen = cen.copy()
     rho = rho.copy()
     active = np.nonzero(np.isfinite(rho) & (rho > 0))[0]
     for _ in range(max_steps):
         if not active.size:
             break
-        c = cen[active]
-        nb = solid.nearest(c, n_cand)
-        Q = nb[:, :4]
-        lam, okm = _hull_weights(_unit_directions(solid, c, Q))
-        at_max = okm & np.all(lam >= -1e-9, axis=1)
-        move = np.nonzero(okm & ~at_max)[0]
-        if not move.size:
-            break
-        l = np.nanargmin(lam[move], axis=1)
-        keep_mask = np.ones((len(move), 4), bool)
-        keep_mask[np.arange(len(move)), l] = False
-        three = Q[move][keep_mask].reshape(-1, 3)
-        released = Q[move, l]
-        cand = nb[move, 4:]                                   # (k, n_cand - 4)
-        kq = cand.shape[1]
-        quad = np.concatenate([np.repeat(three[:, None], kq, axis=1), cand[..., None]], axis=2)
-        c1, r1, c2, r2 = tangent_balls(solid.centres[quad].reshape(-1, 4, 3),
-                                       solid.radii[quad].reshape(-1, 4), both=True)
-        cc = np.stack([c1, c2], axis=1).reshape(len(move), kq * 2, 3)
-        rr = np.stack([r1, r2], axis=1).reshape(len(move), kq * 2)
-        r0 = rho[active[move]][:, None]
-        away = np.einsum("kmd,kd->km", cc - c[move][:, None],
-                         solid.centres[released] - c[move]) < 0
-        good = np.isfinite(rr) & (rr > r0 * (1 + 1e-9)) & away
-        rr_g = np.where(good, rr, np.inf)
-        j = rr_g.argmin(axis=1)
-        rbest = rr_g[np.arange(len(move)), j]
-        has = np.isfinite(rbest)
-        idx = np.nonzero(has)[0]
-        cnew = cc[idx, j[idx]]
-        near = _may_be_below(solid, cnew, r_limit)
-        exact = np.full(len(idx), -np.inf)
-        exact[near] = solid.rho(cnew[near])
-        ok = (exact > rho[active[move[idx]]] * (1 + 1e-12)) & (exact <= r_limit)
-        sel = active[move[idx[ok]]]
-        cen[sel], rho[sel] = cnew[ok], exact[ok]
-        active = sel
+        active = _grouped_steps(_walk_step, solid, cen, rho, active, r_limit, n_cand)
     return cen, rho
 
 
