@@ -237,3 +237,12 @@ def test_wide_polydisperse_power_law_matches_brute_force():
     lo, hi = brute_force_bounds(c, r, x, [1.5] * 3, [8.5] * 3, 0.05)
     assert np.all(P >= lo - 1e-9), (lo - P).max()
     assert np.all(P <= hi + 1e-9), (P - hi).max()
+
+
+def test_cospherical_centres_eight_cube_corners():
+    """Equal spheres whose centres are all on one sphere: the lifted points of the regular
+    triangulation share a hyperplane (qhull's degenerate case)."""
+    c = np.array([[x, y, z] for x in (0, 2) for y in (0, 2) for z in (0, 2)], float)
+    op = Opening(c, np.ones(8))
+    P = op.diameters(np.array([[1.0, 1.0, 1.0], [1.2, 0.9, 1.1]]))[0]
+    assert P == pytest.approx(2 * (np.sqrt(3) - 1), abs=1e-9)

@@ -59,7 +59,7 @@ import itertools
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-from scipy.spatial import ConvexHull, Delaunay, cKDTree
+from scipy.spatial import ConvexHull, Delaunay, QhullError, cKDTree
 
 from .progress import Progress
 from .psd_solid import SolidDistance
@@ -225,9 +225,17 @@ def regular_simplices(solid):
     Delaunay triangulation of the centres when the radii differ (measured on the benchmark
     packing: 1.7x as many, and fewer seeds to walk uphill)."""
     c = solid.centres - solid.centres.mean(axis=0)
-    lift = np.concatenate([c, (np.einsum("ij,ij->i", c, c) - solid.radii ** 2)[:, None]], axis=1)
-    hull = ConvexHull(lift, qhull_options="Qt Qbb Qc")
-    return hull.simplices[hull.equations[:, 3] < 0]
+    w = np.einsum("ij,ij->i", c, c) - solid.radii ** 2
+    # One extra point high above (qhull's Qz for Delaunay): keeps the hull full-dimensional
+    # when all lifted points share a hyperplane (equal spheres with cospherical centres).
+    top = np.array([[0.0, 0.0, 0.0, w.max() + 1.0 + np.ptp(w) + float(np.einsum("ij,ij->", c, c))]])
+    try:
+        hull = ConvexHull(np.concatenate([np.concatenate([c, w[:, None]], axis=1), top]),
+                          qhull_options="Qt Qc")
+    except QhullError:
+        return Delaunay(solid.centres).simplices
+    S = hull.simplices[hull.equations[:, 3] < 0]
+    return S[np.all(S < len(c), axis=1)]
 
 
 def vertex_balls(solid, simplices=None, progress_stream=None):
