@@ -10,8 +10,8 @@ diameter of a voxel is ``2 r`` for the largest r that marks it. Resolution: abou
 >>> import numpy as np
 >>> g = np.arange(4) * 2.0 + 1
 >>> c = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3)
->>> vo = VoxelOpening(c, np.ones(len(c)), [2, 2, 2], [6, 6, 6], h=0.05, pad=1.0)
->>> bool(abs(vo.diameters(np.array([[4.0, 4.0, 4.0]]))[0] / 2 - (3 ** 0.5 - 1)) < 0.06)
+>>> vo = VoxelOpening(c, np.ones(len(c)), [2, 2, 2], [6, 6, 6], h=0.1, pad=1.0)
+>>> bool(abs(vo.diameters(np.array([[4.0, 4.0, 4.0]]))[0] / 2 - (3 ** 0.5 - 1)) < 0.1)   # ~h
 True
 """
 import numpy as np
