@@ -256,7 +256,9 @@ def settle(params, state, ckpt, label="specimen"):
     gradually to the real density (s halved every unload_steps steps, dt following sqrt(s)), then
     settle again at the real density with the final-stage settings (``enter_final_stage``), so
     that contacts and overlaps are those of the real grains. An unscaled run (s = 1) gets the same
-    final stage, so that device and reference differ only by the scaling. s > 1 with
+    final stage, entered once its deposit meets the unbalanced-force part of the criterion (its
+    caged fines are what the final stage is for), so that device and reference end on the same
+    criterion with the same settings. s > 1 with
     unload_steps = 0 stops after the deposit (measured biased: +6 % coordination, docs/specimen.md).
 
     ``state`` (checkpointed) carries the stage: deposit -> unload -> final -> done, so a resumed
@@ -267,8 +269,16 @@ def settle(params, state, ckpt, label="specimen"):
     per_stage = int(params["numerics"]["unload_steps"])
     state.setdefault("stage", "deposit")
     if state["stage"] == "deposit":
+        deposit_params = params
+        if s <= 1.0:
+            # Unscaled: the deposit is already at the real density, where caged fines bounce for
+            # ~3e5 steps (the reason for the final stage). Hand over to the final stage once the
+            # skeleton carries the load (unbalanced force part of the criterion); the full
+            # criterion is met at the end, as for the device.
+            deposit_params = dict(params, equilibrium=dict(params["equilibrium"],
+                                                           kinetic_energy_ratio_max=float("inf")))
         state["deposit_equilibrium"] = run_to_equilibrium(
-            params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit")
+            deposit_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit")
         state["deposit_steps"] = int(O.iter)
         state["dt_deposit"] = float(O.dt)
         state["s_now"] = s
