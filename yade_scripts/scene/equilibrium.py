@@ -251,14 +251,18 @@ def enter_final_stage(params):
             f"{nm['final_damping']:g}, {quench}")
 
 
+#: an unscaled deposit enters the final stage when unbalancedForce < this x unbalanced_force_max
+UNSCALED_HANDOVER_UF_FACTOR = 10.0
+
+
 def settle(params, state, ckpt, label="specimen"):
     """Deposit to equilibrium, then (density scaling s > 1 with numerics.unload_steps > 0) unload
     gradually to the real density (s halved every unload_steps steps, dt following sqrt(s)), then
     settle again at the real density with the final-stage settings (``enter_final_stage``), so
     that contacts and overlaps are those of the real grains. An unscaled run (s = 1) gets the same
-    final stage, entered once its deposit meets the unbalanced-force part of the criterion (its
-    caged fines are what the final stage is for), so that device and reference end on the same
-    criterion with the same settings. s > 1 with
+    final stage, entered once its deposit's unbalanced force is below UNSCALED_HANDOVER_UF_FACTOR x
+    the criterion's (its caged fines are what the final stage is for), so that device and
+    reference end on the same criterion with the same settings. s > 1 with
     unload_steps = 0 stops after the deposit (measured biased: +6 % coordination, docs/specimen.md).
 
     ``state`` (checkpointed) carries the stage: deposit -> unload -> final -> done, so a resumed
@@ -272,11 +276,14 @@ def settle(params, state, ckpt, label="specimen"):
         deposit_params = params
         if s <= 1.0:
             # Unscaled: the deposit is already at the real density, where caged fines bounce for
-            # ~3e5 steps (the reason for the final stage). Hand over to the final stage once the
-            # skeleton carries the load (unbalanced force part of the criterion); the full
-            # criterion is met at the end, as for the device.
-            deposit_params = dict(params, equilibrium=dict(params["equilibrium"],
-                                                           kinetic_energy_ratio_max=float("inf")))
+            # ~3e5 steps and their impacts keep the unbalanced force at 0.02-0.08 (the reason for
+            # the final stage). Hand over to the final stage once the skeleton carries the load
+            # to within UNSCALED_HANDOVER_UF_FACTOR x the criterion; the full criterion is met at
+            # the end, with the final-stage settings, as for the device.
+            eq = params["equilibrium"]
+            deposit_params = dict(params, equilibrium=dict(
+                eq, kinetic_energy_ratio_max=float("inf"),
+                unbalanced_force_max=UNSCALED_HANDOVER_UF_FACTOR * eq["unbalanced_force_max"]))
         state["deposit_equilibrium"] = run_to_equilibrium(
             deposit_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit")
         state["deposit_steps"] = int(O.iter)
