@@ -255,3 +255,67 @@ def test_psd_docstring_examples(module):
     import doctest
     import importlib
     assert doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS).failed == 0
+
+
+def dense_direction_lower_bound(solid, x, n_dirs=2000, k=24):
+    """Independent rigorous lower bound of P(x)/2 by balls through x: for each of ``n_dirs``
+    quasi-uniform directions u, the largest ball through x centred on the ray x + s u that
+    avoids the ``k`` nearest spheres (s = 1 / (2 max_i (a_i + b_i . u)), inversion about x),
+    kept only where the exact rho of the whole packing certifies it void."""
+    i = np.arange(n_dirs) + 0.5
+    z = 1.0 - 2.0 * i / n_dirs
+    phi = np.pi * (1.0 + 5 ** 0.5) * i
+    dirs = np.stack([np.sqrt(1 - z * z) * np.cos(phi), np.sqrt(1 - z * z) * np.sin(phi), z], 1)
+    nb = solid.nearest(x, k)
+    best = np.zeros(len(x))
+    for s0 in range(0, len(x), 64):
+        sl = slice(s0, s0 + 64)
+        d = solid.centres[nb[sl]] - x[sl, None]
+        rr = solid.radii[nb[sl]]
+        p = np.einsum("nkd,nkd->nk", d, d) - rr * rr
+        H = (rr / p)[:, None, :] + np.einsum("md,nkd->nmk", dirs, d / p[..., None])
+        H = H.max(axis=2)
+        for top in np.argsort(H, axis=1)[:, :3].T:             # the 3 best directions
+            h = H[np.arange(len(H)), top]
+            s = np.where(h > 0, 0.5 / np.maximum(h, 1e-300), 0.0)
+            ok = solid.rho(x[sl] + s[:, None] * dirs[top]) >= s * (1 - 1e-9)
+            best[sl] = np.maximum(best[sl], np.where(ok, s, 0.0))
+    return best
+
+
+def power_law_rsa(n, edge, r_min, r_max, seed, tries=60):
+    """Random sequential addition, largest first, radii with n(r) ~ r^-2 (the benchmark's
+    law): vectorised over the spheres placed so far."""
+    rng = np.random.default_rng(seed)
+    u = rng.uniform(size=n)
+    radii = np.sort(1.0 / (1.0 / r_min - u * (1.0 / r_min - 1.0 / r_max)))[::-1]
+    cs, rs = np.empty((0, 3)), np.empty(0)
+    for rad in radii:
+        p = rng.uniform(rad, edge - rad, (tries, 3))
+        if len(cs):
+            gap = np.linalg.norm(p[:, None] - cs[None], axis=2) - rs[None] - rad
+            free = np.nonzero(gap.min(axis=1) >= 0)[0]
+            if not free.size:
+                continue
+            p = p[free]
+        cs = np.vstack([cs, p[:1]])
+        rs = np.append(rs, rad)
+    return cs, rs
+
+
+@pytest.mark.parametrize("r_min,r_max,n,edge,seed", [(0.425, 9.5, 1500, 75.0, 5),   # ratio 22
+                                                    (0.425, 9.5, 1500, 75.0, 6),
+                                                    (0.3, 1.5, 1500, 14.0, 3)])   # ratio 5
+def test_ball_through_point_is_globally_optimal(r_min, r_max, n, edge, seed):
+    """No point's P(x) falls short of the best certified ball through x over 2,000
+    directions (an independent lower bound): the direction search must find the global
+    minimum of H, not a local one. Without the certification (commit 187b20a) 6 and 4 of
+    the 1,500 points of the two ratio-22 packings fell short, by up to 0.49 Dmin."""
+    c, r = power_law_rsa(n, edge, r_min, r_max, seed)
+    op = Opening(c, r)
+    lo, hi = c.min(axis=0) + 0.25 * np.ptp(c, axis=0), c.max(axis=0) - 0.25 * np.ptp(c, axis=0)
+    x = random_void_points(op, lo, hi, 1500, seed=seed)
+    P = op.diameters(x)[0] / 2
+    ref = dense_direction_lower_bound(op.solid, x)
+    short = (ref - P) / (2 * r.min())
+    assert np.sum(short > 1e-9) == 0, (np.sum(short > 1e-9), short.max())

@@ -55,6 +55,7 @@ packings), the analytic FCC hole sizes and a voxel method.
 >>> round(float(op.diameters(np.array([[1.0, 1.0, 1.0]]))[0][0]), 6)   # 2 (sqrt 3 - 1)
 1.464102
 """
+import functools
 import itertools
 from concurrent.futures import ThreadPoolExecutor
 
@@ -73,6 +74,14 @@ N_VERTEX_ASCENT = 4
 N_POOL = 6
 N_COARSE_BEST = 6
 N_POLISH_ROUNDS = 3
+#: relative tolerance of the global minimum of H (the radius of the best ball through x)
+GLOBAL_TOL = 1e-7
+#: at most this many re-polishes from a better direction per point
+N_CERT_ROUNDS = 40
+#: points per vectorised certification block (bounds its (n, K^2, K) temporaries)
+CERT_CHUNK = 128
+#: caps every certification candidate is tested against before all the others
+N_PREFILTER = 4
 CHUNK = 4096
 #: the 15 ways to pick 4 of 6 spheres
 _QUADS6 = np.array(list(itertools.combinations(range(6), 4)))
@@ -439,6 +448,7 @@ def _vertex_walk(solid, cen, rho, r_limit=np.inf, max_steps=30, n_cand=16):
     return cen, rho
 
 
+@functools.lru_cache(maxsize=None)
 def _combos(T):
     pairs = np.array(list(itertools.combinations(range(T), 2)), dtype=np.int64).reshape(-1, 2)
     triples = np.array(list(itertools.combinations(range(T), 3)), dtype=np.int64).reshape(-1, 3)
@@ -512,19 +522,24 @@ def _pool(h_best, nb_count, T):
     return pool, valid
 
 
-def _through_point(solid, x, nb):
-    """Largest void ball through x (closed-form inversion search) over neighbours ``nb``.
-
-    Returns s (n,) radius (m; inf when unbounded) and u (n, 3) unit direction to its centre.
-    """
+def _inverted(solid, x, nb):
+    """Terms of H for points x (n, 3) and neighbours nb (n, K): a (n, K), b (n, K, 3)."""
     d = solid.centres[nb] - x[:, None]
     r = solid.radii[nb]
     p = np.einsum("nkd,nkd->nk", d, d) - r * r
     p = np.maximum(p, 1e-300)
-    a = r / p
-    b = d / p[..., None]
-    n = len(x)
-    rows = np.arange(n)[:, None]
+    return r / p, d / p[..., None]
+
+
+def _through_point(solid, x, nb, certify=True):
+    """Largest void ball through x (closed-form inversion search) over neighbours ``nb``.
+
+    Returns s (n,) radius (m; inf when unbounded) and u (n, 3) unit direction to its centre
+    (``certify``: the global minimum of H over the neighbours, see :func:`_certify_global`;
+    otherwise the best local minimum the coarse search and polish found).
+    """
+    a, b = _inverted(solid, x, nb)
+    rows = np.arange(len(x))[:, None]
     Hall = a[:, None, :] + (b @ _DIRS.T).transpose(0, 2, 1)       # (n, M, K); matmul >> einsum
     arg = Hall.argmax(axis=2)
     H = np.take_along_axis(Hall, arg[..., None], axis=2)[..., 0]
@@ -532,8 +547,55 @@ def _through_point(solid, x, nb):
     u = _DIRS[best_dirs[:, 0]]
     Hu = H[rows[:, 0], best_dirs[:, 0]]
     support = np.take_along_axis(arg, best_dirs, axis=1)            # maximal terms there
+    u, Hu = _polish(a, b, support, u, Hu, N_POOL)
+    if certify:
+        u, Hu = _certify_global(a, b, u, Hu)
+    return _radius(Hu), u
+
+
+def _radius(Hu):
+    with np.errstate(divide="ignore"):
+        return np.where(Hu > 0, 0.5 / Hu, np.inf)
+
+
+def _void_ball_through(solid, x, nb, cap):
+    """Best ball through x over neighbours nb (n, K), certified against the whole packing.
+
+    The local search runs first; only the balls it finds void (rho of the centre >= the
+    radius) are then made globally optimal over the neighbours (:func:`_certify_global`):
+    the others are redone with more neighbours anyway. Returns s (n,) m, u (n, 3), whether
+    (s, u) is void, the largest void ball seen (s (n,), 0 where none, and its u), and the
+    centre (n, 3) of the local search's ball.
+    """
+    s, u = _through_point(solid, x, nb, certify=False)
+    s = np.minimum(s, cap)
+    local_centre = x + s[:, None] * u
+    void = solid.rho(local_centre) >= s * (1 - CERT_TOL)
+    fb_s = np.where(void, s, 0.0)
+    fb_u = u.copy()
+    v = np.nonzero(void & (s < cap))[0]
+    if v.size:
+        a, b = _inverted(solid, x[v], nb[v])
+        Hu = 0.5 / s[v]
+        u2, Hu2 = _certify_global(a, b, u[v].copy(), Hu.copy())
+        grew = np.nonzero(Hu2 < Hu)[0]
+        if grew.size:
+            g = v[grew]
+            s2 = np.minimum(_radius(Hu2[grew]), cap)
+            s[g], u[g] = s2, u2[grew]
+            void[g] = solid.rho(x[g] + s2[:, None] * u2[grew]) >= s2 * (1 - CERT_TOL)
+            fb_s[g] = np.where(void[g], s2, fb_s[g])
+            fb_u[g] = np.where(void[g][:, None], u2[grew], fb_u[g])
+    return s, u, void, fb_s, fb_u, local_centre
+
+
+def _polish(a, b, support, u, Hu, T):
+    """Active-set polish of min_{|u|=1} H(u) (H over the terms a (n, K), b (n, K, 3)): pool
+    of T terms (``support`` (n, m) first, then the nearest), every closed-form candidate,
+    N_POLISH_ROUNDS rounds; keeps (u, Hu) where no candidate is lower."""
+    rows = np.arange(len(a))[:, None]
     for _ in range(N_POLISH_ROUNDS):
-        pool, valid = _pool(support, a.shape[1], N_POOL)
+        pool, valid = _pool(support, a.shape[1], T)
         cand = _active_candidates(a[rows, pool], b[rows, pool], valid)
         Hc_all = a[:, None, :] + cand @ b.transpose(0, 2, 1)
         argc = Hc_all.argmax(axis=2)
@@ -546,9 +608,98 @@ def _through_point(solid, x, nb):
         # next pool: what bounds the best candidates (the terms they violate are the news)
         order = np.argsort(Hc, axis=1)[:, :N_COARSE_BEST]
         support = np.take_along_axis(argc, order, axis=1)
-    with np.errstate(divide="ignore"):
-        s = np.where(Hu > 0, 0.5 / Hu, np.inf)
-    return s, u
+    return u, Hu
+
+
+def _uncovered_direction(a, b, level):
+    """A direction v with H(v) = max_k (a_k + b_k . v) <= ``level`` (n,), if one exists.
+
+    {H < level} is the sphere minus the caps {b_k . u >= level - a_k}. If it is not empty
+    (and not the whole sphere), its boundary consists of arcs of the cap circles, so its
+    closure holds a point where two circles cross or, if its boundary is one whole circle,
+    every point of that circle: the candidates are the 2 crossings of every pair of circles
+    and one point of every circle. Returns the best candidate v (n, 3) and H(v) (n,); where
+    H(v) > level no direction beats ``level`` (up to rounding), which certifies a minimum.
+    """
+    n, K = a.shape
+    v = np.full((n, 3), np.nan)
+    Hv = np.full(n, np.inf)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cap_cos = (level[:, None] - a) / np.sqrt(_dot(b, b))
+    # A term with no cap (a_k + |b_k| < level) is below the level everywhere: it neither
+    # makes candidates nor rejects them. The others go biggest cap first (they reject most
+    # candidates: each is first tested against the N_PREFILTER biggest caps only), and the
+    # points in blocks of similar numbers of caps (the pairs grow as their square).
+    cap_cos = np.where(cap_cos < 1.0, cap_cos, np.inf)
+    order = np.argsort(cap_cos, axis=1)
+    a = np.take_along_axis(a, order, axis=1)
+    b = np.take_along_axis(b, order[..., None], axis=1)
+    n_caps = np.isfinite(cap_cos).sum(axis=1)
+    by_caps = np.argsort(n_caps, kind="stable")
+    for s0 in range(0, n, CERT_CHUNK):
+        blk = by_caps[s0:s0 + CERT_CHUNK]
+        Ka = int(n_caps[blk].max())
+        if Ka == 0:
+            continue
+        pairs = _combos(Ka)[0]
+        npre = min(N_PREFILTER, Ka)
+        A, B = a[blk, :Ka], b[blk, :Ka]
+        h = level[blk, None] - A
+        with np.errstate(invalid="ignore", divide="ignore"):
+            bi, bj = B[:, pairs[:, 0]], B[:, pairs[:, 1]]
+            w = np.cross(bi, bj)
+            ww = _dot(w, w)
+            u0 = (h[:, pairs[:, 0], None] * np.cross(bj, w) +
+                  h[:, pairs[:, 1], None] * np.cross(w, bi)) / ww[..., None]
+            t = np.sqrt((1.0 - _dot(u0, u0)) / ww)[..., None]
+            bn = np.sqrt(_dot(B, B))
+            bh = B / bn[..., None]
+            cth = h / bn
+            e = np.where(np.abs(bh[..., :1]) < 0.9, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
+            perp = np.cross(bh, e)
+            perp /= np.sqrt(_dot(perp, perp))[..., None]
+            circ = cth[..., None] * bh + np.sqrt(1.0 - cth * cth)[..., None] * perp
+            cand = np.concatenate([u0 + t * w, u0 - t * w, circ], axis=1)
+            pre = (A[:, None, :npre] + cand @ B[:, :npre].transpose(0, 2, 1)).max(axis=2)
+        lvl = level[blk, None] * (1 + 1e-12)
+        i, q = np.nonzero((pre <= lvl) & np.all(np.isfinite(cand), axis=2))
+        if not i.size:
+            continue
+        Hc = (A[i] + np.einsum("md,mkd->mk", cand[i, q], B[i])).max(axis=1)
+        # lowest candidate per point
+        srt = np.lexsort((Hc, i))
+        i, q, Hc = i[srt], q[srt], Hc[srt]
+        first = np.ones(len(i), bool)
+        first[1:] = i[1:] != i[:-1]
+        rows = blk[i[first]]
+        v[rows] = cand[i[first], q[first]]
+    # H at the candidates over all terms (the capless ones included)
+    fin = np.all(np.isfinite(v), axis=1)
+    Hv[fin] = (a[fin] + np.einsum("nd,nkd->nk", v[fin], b[fin])).max(axis=1)
+    return v, Hv
+
+
+def _certify_global(a, b, u, Hu):
+    """Make (u, Hu) the global minimum of H on the sphere to GLOBAL_TOL relative: while a
+    direction with H <= Hu (1 - GLOBAL_TOL) exists (:func:`_uncovered_direction`), polish
+    again from it (at most N_CERT_ROUNDS times; each round lowers Hu)."""
+    todo = np.nonzero(np.isfinite(Hu) & (Hu > 0))[0]   # Hu <= 0: unbounded ball
+    for _ in range(N_CERT_ROUNDS):
+        if not todo.size:
+            break
+        level = Hu[todo] * (1 - GLOBAL_TOL)
+        v, Hv = _uncovered_direction(a[todo], b[todo], level)
+        found = Hv <= level * (1 + 1e-12)
+        todo, v, Hv = todo[found], v[found], Hv[found]
+        if not todo.size:
+            break
+        at, bt = a[todo], b[todo]
+        support = np.argsort(-(at + np.einsum("nd,nkd->nk", v, bt)), axis=1)[:, :N_COARSE_BEST]
+        ut, Ht = _polish(at, bt, support, v, Hv, N_POOL)
+        better = Ht < Hu[todo]
+        u[todo[better]], Hu[todo[better]] = ut[better], Ht[better]
+        todo = todo[better]
+    return u, Hu
 
 
 _DIRS = fibonacci_directions(48)
@@ -626,24 +777,25 @@ class Opening:
         solid = self.solid
         rho_x = solid.rho(x)
         nb = solid.nearest(x, N_NEIGHBOURS)
-        s, u = _through_point(solid, x, nb)
-        s = np.minimum(s, self.cap)
-        c = x + s[:, None] * u
-        still = np.nonzero(solid.rho(c) < s * (1 - CERT_TOL))[0]
+        s, u, void, fb_s, fb_u, c_local = _void_ball_through(solid, x, nb, self.cap)
+        still = np.nonzero(~void)[0]
+        # A sphere beyond the neighbours cuts the ball: redo with more of them (98.6 % of
+        # the benchmark's retries certify with 32, all with 48), then shrink along the ray;
+        # the largest void ball seen on the way is kept if bigger.
+        for k in N_NEIGHBOURS_RETRY:
+            if not still.size:
+                break
+            s2, u2, ok2, f2, fu2, _ = _void_ball_through(solid, x[still], solid.nearest(x[still], k),
+                                                     self.cap)
+            s[still], u[still] = s2, u2
+            up = f2 > fb_s[still]
+            fb_s[still[up]], fb_u[still[up]] = f2[up], fu2[up]
+            still = still[~ok2]
         if still.size:
-            # A sphere beyond the neighbours cuts the ball: redo with more of them (98.6 % of
-            # the benchmark's retries certify with 32, all with 48), then shrink along the ray.
-            for k in N_NEIGHBOURS_RETRY:
-                if not still.size:
-                    break
-                s2, u2 = _through_point(solid, x[still], solid.nearest(x[still], k))
-                s2 = np.minimum(s2, self.cap)
-                ok2 = solid.rho(x[still] + s2[:, None] * u2) >= s2 * (1 - CERT_TOL)
-                s[still[ok2]], u[still[ok2]] = s2[ok2], u2[ok2]
-                still = still[~ok2]
-            if still.size:
-                s[still] = _bisect_ray(solid, x[still], u[still], s[still])
-            c = x + s[:, None] * u
+            s[still] = _bisect_ray(solid, x[still], u[still], s[still])
+            back = fb_s[still] > s[still]
+            s[still[back]], u[still[back]] = fb_s[still[back]], fb_u[still[back]]
+        c = x + s[:, None] * u
         r = s
         cen = c
         a_val, a_arg = self.vertices.max_containing(x)
@@ -651,10 +803,13 @@ class Opening:
         r = np.where(use_a, a_val, r)
         cen = np.where(use_a[:, None], self.vertex_centres[np.maximum(a_arg, 0)], cen)
         if self.refine:
-            # Balls tangent to 4 of the 6 spheres nearest to the point or to its best ball
-            # through it: they catch local maxima of rho that contain x but that no
-            # tetrahedron seed reached (polydisperse packings).
-            for start, near in ((x, nb), (c, None)):
+            # Balls tangent to 4 of the 6 spheres nearest to the point, to its best ball
+            # through it, or to the local search's ball where the global one moved away:
+            # they catch local maxima of rho that contain x but that no tetrahedron seed
+            # reached (polydisperse packings).
+            moved = np.linalg.norm(c_local - c, axis=1) > 1e-9 * (1.0 + s)
+            c_moved = np.where(moved[:, None], c_local, np.nan)
+            for start, near in ((x, nb), (c, None), (c_moved, None)):
                 fin = np.all(np.isfinite(start), axis=1)
                 vr, vc = _tangent_containing(solid, start[fin], x[fin], r[fin],
                                              nb=None if near is None else near[fin])
