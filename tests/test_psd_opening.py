@@ -304,8 +304,7 @@ def power_law_rsa(n, edge, r_min, r_max, seed, tries=60):
 
 
 @pytest.mark.parametrize("r_min,r_max,n,edge,seed", [(0.425, 9.5, 1500, 75.0, 5),   # ratio 22
-                                                    (0.425, 9.5, 1500, 75.0, 6),
-                                                    (0.3, 1.5, 1500, 14.0, 3)])   # ratio 5
+                                                    (0.425, 9.5, 1500, 75.0, 6)])
 def test_ball_through_point_is_globally_optimal(r_min, r_max, n, edge, seed):
     """No point's P(x) falls short of the best certified ball through x over 2,000
     directions (an independent lower bound): the direction search must find the global

@@ -33,20 +33,34 @@ B. x lies on its boundary. Invert space about x (``y = (c - x)/|c - x|^2``): bal
    ball through x with centre ``x + s u`` lies in the void iff
    ``1/(2s) >= H(u) = max_i (a_i + b_i . u)``. Hence ``P_B(x) = 1 / min_{|u|=1} H(u)``: a
    closed-form search over directions. We minimise H over a fixed set of 48 directions,
-   then polish with the exact active set: among a pool of 6 spheres (those maximal at the 6 best directions, then the 3 nearest) every single
-   (``u = -b_i/|b_i|``), pair (minimum of a linear function on a circle) and triple
-   (intersection of two planes with the unit sphere) candidate is solved in closed form
-   and kept if it lowers H over all neighbours; three rounds.
+   then polish with the exact active set: among a pool of 6 spheres (those maximal at the 6
+   best directions, then the 3 nearest) every single (``u = -b_i/|b_i|``), pair (minimum of a
+   linear function on a circle) and triple (intersection of two planes with the unit sphere)
+   candidate is solved in closed form and kept if it lowers H over all neighbours; three
+   rounds. H has one local minimum per face of the hull of the inverted spheres, so this
+   local search can stop in the wrong one (near ties, faces narrower than the coarse grid).
+   Certification of the global minimum (to ``GLOBAL_TOL`` relative): a direction with
+   ``H < L`` exists iff the caps ``{b_k . u >= L - a_k}`` do not cover the sphere; the
+   uncovered region's boundary is made of cap circles, so it contains a crossing of two
+   circles or a whole circle: testing the 2 crossings of every pair of circles and one point
+   of every circle at ``L = H_best (1 - GLOBAL_TOL)`` either proves ``H_best`` the global
+   minimum over the neighbours or yields a better direction, from which the polish restarts
+   (up to ``N_CERT_ROUNDS`` times). Only balls the local search found void are certified
+   (the others are redone with more neighbours first).
 
 ``P(x) = 2 max(rho(x), P_A/2, P_B/2)``. The neighbours used in B are the 16 spheres
 nearest to x by surface; every ball found in B is re-verified with the exact rho of the
 whole packing (spheres outside the cmc included), redone with 32, then 96 neighbours if it fails,
 and otherwise shrunk along its ray by bisection (``rho(x + s u) - s`` is non-increasing in
-s) until it is a void ball. So every P(x) reported is certified: a void ball of that
-diameter containing x exists (to ``CERT_TOL`` relative). It is the global maximum when the
-direction search has found the optimal active set; the tests check this against brute
-force over fine grids of candidate centres (simple cubic lattice, random polydisperse
-packings), the analytic FCC hole sizes and a voxel method.
+s) until it is a void ball (the largest void ball seen on the way is kept if bigger). So
+every P(x) reported is certified: a void ball of that diameter containing x exists (to
+``CERT_TOL`` relative). P_B is the global maximum over balls through x (to ``GLOBAL_TOL``)
+whenever a ball found with some neighbour set certified void (not for the rare bisected
+ones) within ``N_CERT_ROUNDS`` re-polishes (the minimum of H over a subset of the spheres is <= the
+true one, and the certified ball attains it); P_A relies on the vertex set and the local
+refinement. The tests check against brute force over fine grids of candidate centres
+(simple cubic lattice, random polydisperse packings), certified balls through x over 2,000
+directions (radius ratio 22), the analytic FCC hole sizes and a voxel method.
 
 >>> import numpy as np
 >>> from scoria.psd_solid import SolidDistance
@@ -455,6 +469,13 @@ def _combos(T):
     return pairs, triples
 
 
+def _cross(x, y):
+    """x cross y over the last axis (np.cross is several times slower on small stacks)."""
+    x0, x1, x2 = x[..., 0], x[..., 1], x[..., 2]
+    y0, y1, y2 = y[..., 0], y[..., 1], y[..., 2]
+    return np.stack([x1 * y2 - x2 * y1, x2 * y0 - x0 * y2, x0 * y1 - x1 * y0], axis=-1)
+
+
 def _dot(x, y):
     return np.einsum("...d,...d->...", x, y)
 
@@ -631,6 +652,14 @@ def _uncovered_direction(a, b, level):
     # candidates: each is first tested against the N_PREFILTER biggest caps only), and the
     # points in blocks of similar numbers of caps (the pairs grow as their square).
     cap_cos = np.where(cap_cos < 1.0, cap_cos, np.inf)
+    # a cap inside another one has its whole circle covered: it makes no candidate either
+    with np.errstate(invalid="ignore"):
+        theta = np.arccos(np.where(np.isfinite(cap_cos), np.maximum(cap_cos, -1.0), 2.0))
+        bh = b / np.sqrt(_dot(b, b))[..., None]
+        gap = np.arccos(np.clip(np.einsum("nid,nkd->nik", bh, bh), -1.0, 1.0))
+        inner = theta[:, :, None] - theta[:, None, :] - gap >= 1e-12   # cap k inside cap i
+    inner[:, np.arange(K), np.arange(K)] = False
+    cap_cos = np.where(inner.any(axis=1), np.inf, cap_cos)
     order = np.argsort(cap_cos, axis=1)
     a = np.take_along_axis(a, order, axis=1)
     b = np.take_along_axis(b, order[..., None], axis=1)
@@ -647,16 +676,16 @@ def _uncovered_direction(a, b, level):
         h = level[blk, None] - A
         with np.errstate(invalid="ignore", divide="ignore"):
             bi, bj = B[:, pairs[:, 0]], B[:, pairs[:, 1]]
-            w = np.cross(bi, bj)
+            w = _cross(bi, bj)
             ww = _dot(w, w)
-            u0 = (h[:, pairs[:, 0], None] * np.cross(bj, w) +
-                  h[:, pairs[:, 1], None] * np.cross(w, bi)) / ww[..., None]
+            u0 = (h[:, pairs[:, 0], None] * _cross(bj, w) +
+                  h[:, pairs[:, 1], None] * _cross(w, bi)) / ww[..., None]
             t = np.sqrt((1.0 - _dot(u0, u0)) / ww)[..., None]
             bn = np.sqrt(_dot(B, B))
             bh = B / bn[..., None]
             cth = h / bn
             e = np.where(np.abs(bh[..., :1]) < 0.9, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
-            perp = np.cross(bh, e)
+            perp = _cross(bh, e)
             perp /= np.sqrt(_dot(perp, perp))[..., None]
             circ = cth[..., None] * bh + np.sqrt(1.0 - cth * cth)[..., None] * perp
             cand = np.concatenate([u0 + t * w, u0 - t * w, circ], axis=1)
