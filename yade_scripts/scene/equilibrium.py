@@ -213,7 +213,10 @@ def _rattler_quench(grains, gravity):
     at rest always carries its full weight, so the quench never touches the static skeleton; it
     only removes the bouncing of grains caged in it. Why: at the real density such a grain bounces
     for ~100 ms of simulated time (restitution ~0.8 with local damping 0.2) while dt is ~4e-7 s,
-    i.e. ~3e5 steps; quenched, it simply falls onto the bottom of its cage."""
+    i.e. ~3e5 steps; quenched, it simply falls onto the bottom of its cage.
+    Known failure (docs/specimen.md): a grain in contact that carries < half its weight while it
+    should slide or roll off is frozen (horizontal velocity and spin zeroed every call); seen once,
+    in an unscaled smoke run handed over early, caught by the criterion (exit 3)."""
     from yade import Vector3
     gn = gravity.norm()
     down = gravity / gn
