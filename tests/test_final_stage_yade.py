@@ -1,11 +1,16 @@
 """The final settling stage at the real density (scene/equilibrium.py ``enter_final_stage``).
 
-A YADE probe builds three grains over a floor: A resting on the floor (static, carries its
-weight), B in free flight moving up and sideways with spin, C falling freely. With the rattler
-quench every step, B must lose its upward and horizontal velocity and its spin, C must keep
-falling exactly as free fall says, and A must follow a trajectory bit-for-bit identical to the
-same run without the quench (the quench never touches a supported grain). Also: dt and damping
-are the final-stage ones, and entering the stage twice (a resumed run) leaves one quench engine.
+A YADE probe builds grains over a floor: A resting on the floor (static, carries its weight),
+B in free flight moving up and sideways with spin, C falling freely, D released on the steep flank
+(80 degrees from the top) of a big fixed sphere, so that it slides and rolls off while its contact
+carries only a few % of its weight. With the rattler quench every step, B must lose its upward and
+horizontal velocity and its spin, C must keep falling exactly as free fall says, and A and D must
+follow trajectories bit-for-bit identical to the same run without the quench (the quench never
+touches a supported grain, and never freezes a grain that slides off: the rule before this one
+quenched grains in contact carrying < half their weight, and held D on the flank). A grain E
+pushed sideways by a contact while moving up and spinning is left alone too. Also: dt and
+damping are the final-stage ones, and entering the stage twice (a resumed run) leaves one quench
+engine.
 """
 import pytest
 
@@ -29,6 +34,12 @@ O.bodies.append(utils.box((0, 0, -0.005), (0.2, 0.2, 0.005), fixed=True, materia
 A = O.bodies.append(utils.sphere((0, 0, r), r, material=mat))
 B = O.bodies.append(utils.sphere((0.1, 0.1, 0.05), r, material=mat))
 C = O.bodies.append(utils.sphere((-0.1, -0.1, 0.08), r, material=mat))
+import math
+RB, th = 0.02, math.radians(80.0)      # D touches the big fixed sphere 80 degrees from its top
+O.bodies.append(utils.sphere((0.1, -0.1, 0.03), RB, fixed=True, material=mat))
+gap = RB + r - 5e-11                   # ~ the static overlap of its weight's normal part
+D = O.bodies.append(utils.sphere((0.1 + gap * math.sin(th), -0.1, 0.03 + gap * math.cos(th)),
+                                 r, material=mat))
 O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()]),
              InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D(), Ig2_Box_Sphere_ScGeom6D()],
                              [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()],
@@ -36,10 +47,10 @@ O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_
                                                                         always_use_moment_law=True)]),
              NewtonIntegrator(gravity=(0, 0, -9.81), damping=0.2)]
 O.dt = 0.4 * utils.PWaveTimeStep()
-for b in (B, C):                       # B and C hover until A is at rest on the floor
+for b in (B, C, D):                    # B, C, D hover until A is at rest on the floor
     O.bodies[b].state.blockedDOFs = "xyzXYZ"
 O.run(20000, True)
-for b in (B, C):
+for b in (B, C, D):
     O.bodies[b].state.blockedDOFs = ""
 O.bodies[B].state.vel = Vector3(0.1, -0.05, 0.5)
 O.bodies[B].state.angVel = Vector3(3.0, 0.0, 50.0)
@@ -51,18 +62,34 @@ n_quench = sum(1 for e in O.engines if getattr(e, "label", "") == EQ.RATTLER_QUE
 damping = [e.damping for e in O.engines if isinstance(e, NewtonIntegrator)][0]
 dt = O.dt
 O.saveTmp()
-steps = 200
+steps = 3000
 vC0 = O.bodies[C].state.vel[2]
 O.run(steps, True)
 def st(i):
     s = O.bodies[i].state
     return {"pos": list(s.pos), "vel": list(s.vel), "angVel": list(s.angVel)}
-with_q = {"A": st(A), "B": st(B), "C": st(C), "A_weight_carried": O.forces.f(A)[2] / (O.bodies[A].state.mass * 9.81)}
+with_q = {"A": st(A), "B": st(B), "C": st(C), "D": st(D),
+          "A_weight_carried": O.forces.f(A)[2] / (O.bodies[A].state.mass * 9.81),
+          "D_weight_carried": O.forces.f(D)[2] / (O.bodies[D].state.mass * 9.81)}
 O.loadTmp()
 O.engines = [e for e in O.engines if getattr(e, "label", "") != EQ.RATTLER_QUENCH]
 O.run(steps, True)
-without_q = {"A": st(A), "B": st(B)}
+without_q = {"A": st(A), "B": st(B), "D": st(D)}
+d_start = list(O.bodies[D].state.refPos)
+# E: pressed sideways against a fixed grain F (a horizontal contact carries none of its weight)
+# while moving up and spinning; one direct quench call after a step has computed its contact force.
+O.bodies.append(utils.sphere((-0.1, 0.1, 0.1), r, fixed=True, material=mat))
+E = O.bodies.append(utils.sphere((-0.1 + 1.99 * r, 0.1, 0.1), r, material=mat))
+O.bodies[E].state.vel = Vector3(0.0, 0.02, 0.3)
+O.bodies[E].state.angVel = Vector3(1.0, 2.0, 3.0)
+O.run(1, True)
+e_before = st(E)
+e_force = list(O.forces.f(E))
+e_real = sum(1 for i in O.bodies[E].intrs() if i.isReal)
+EQ._rattler_quench([O.bodies[E]], Vector3(0, 0, -9.81))
+e_after = st(E)
 print("PROBE_JSON " + json.dumps({"with": with_q, "without": without_q, "n_quench": n_quench,
+      "E_before": e_before, "E_after": e_after, "E_force": e_force, "E_real": e_real,
       "damping": damping, "dt": dt, "pwave": utils.PWaveTimeStep(), "text": text, "steps": steps,
       "vC0": vC0}))
 '''
@@ -102,3 +129,25 @@ def test_quench_keeps_free_fall(probe):
 def test_quench_never_touches_a_supported_grain(probe):
     assert probe["with"]["A_weight_carried"] == pytest.approx(1.0, abs=0.05)
     assert probe["with"]["A"] == probe["without"]["A"]            # bit-for-bit the same trajectory
+
+
+@pytest.mark.yade
+def test_quench_never_freezes_a_grain_sliding_off_a_steep_contact(probe):
+    d, free = probe["with"]["D"], probe["without"]["D"]
+    assert 0.0 < probe["with"]["D_weight_carried"] < 0.5        # in contact, but underloaded
+    # unquenched, D accelerates down and outward along the flank: at least a tenth of the damped
+    # free-fall speed, with a real outward (+x) component
+    speed = sum(v * v for v in free["vel"]) ** 0.5
+    assert speed > 0.1 * 9.81 * (1 - 0.7) * probe["steps"] * probe["dt"]
+    assert free["vel"][0] > 0.05 * speed         # tangent at 80 deg: x part cos 80 = 0.17
+    assert d == free                        # and the quench left it bit-for-bit alone
+
+
+@pytest.mark.yade
+def test_quench_leaves_a_grain_in_contact_alone_even_moving_up(probe):
+    before, after = probe["E_before"], probe["E_after"]
+    assert probe["E_real"] >= 1 and abs(probe["E_force"][0]) > 0   # a real sideways contact
+    m = 1780.0 * 4.0 / 3.0 * 3.141592653589793 * 0.004 ** 3
+    assert probe["E_force"][2] < 0.5 * m * 9.81                    # carrying < half its weight
+    assert before["vel"][2] > 0.2                                   # it was moving up
+    assert after == before

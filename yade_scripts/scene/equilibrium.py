@@ -207,21 +207,20 @@ RATTLER_QUENCH = "_scoria_rattler_quench"
 
 
 def _rattler_quench(grains, gravity):
-    """Free-flight quench of unsupported grains ("rattlers"): a grain whose contact forces do not
-    even carry half its weight (upward resultant < m |g| / 2, e.g. no contact at all, or light
-    touches it spins on) keeps only the downward part of its velocity and loses its spin. A grain
-    at rest always carries its full weight, so the quench never touches the static skeleton; it
-    only removes the bouncing of grains caged in it. Why: at the real density such a grain bounces
-    for ~100 ms of simulated time (restitution ~0.8 with local damping 0.2) while dt is ~4e-7 s,
-    i.e. ~3e5 steps; quenched, it simply falls onto the bottom of its cage.
-    Known failure (docs/specimen.md): a grain in contact that carries < half its weight while it
-    should slide or roll off is frozen (horizontal velocity and spin zeroed every call); seen once,
-    in an unscaled smoke run handed over early, caught by the criterion (exit 3)."""
+    """Free-flight quench of rattlers: a grain with no contact at all whose contact forces carry
+    (hence) none of its weight -- a caged fine in flight -- keeps only the downward part of its
+    velocity and loses its spin, so it simply falls onto the bottom of its cage. A grain that
+    touches anything is left alone: it may be sliding or rolling off a steep contact, and an
+    earlier rule that also quenched grains in contact carrying < half their weight froze such
+    grains (an unscaled smoke run then held unbalanced force 0.22 for 3e6 steps, exit 3). Why at
+    all: at the real density a caged fine bounces for ~100 ms of simulated time (restitution ~0.8
+    with local damping 0.2) while dt is ~4e-7 s, i.e. ~3e5 steps; a bounce only ends in flight,
+    where the next call (every rattler_quench_every steps) takes its upward velocity away."""
     from yade import Vector3
     gn = gravity.norm()
     down = gravity / gn
     for b in grains:
-        if -O.forces.f(b.id).dot(down) >= 0.5 * b.state.mass * gn:
+        if O.forces.f(b.id).squaredNorm() > 0.0 or any(i.isReal for i in b.intrs()):
             continue
         b.state.vel = down * max(float(b.state.vel.dot(down)), 0.0)
         b.state.angVel = Vector3(0.0, 0.0, 0.0)
