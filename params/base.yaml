@@ -27,10 +27,17 @@ numerics:
   dt_safety: 0.4             # dt = dt_safety * PWaveTimeStep (rolling stiffness needs < 0.5)
   density_scaling: 1.0       # time-saving device: grain mass and weight x s (= kn / s); dt x sqrt(s)
   unload_steps: 0            # > 0: after a scaled deposit, halve s every this many steps down to 1, settle again
+  unload_wall_mu: 0.0        # wall friction while unloading (walls.mu again afterwards): with walls.mu the
+                             # walls hold the packing compressed as a cork (smoke s = 300: floor 40 x weight)
   # final settling at the real density (after the unloading; unscaled runs get it too), docs/specimen.md:
   final_dt_safety: 0.3       # dt = this * PWaveTimeStep: at the real density 0.6 PW grew unstable (quick GSD)
   final_damping: 0.7         # local damping of the final settling only (the skeleton is already formed)
-  rattler_quench_every: 20   # steps; unsupported grains keep only their downward velocity (0 = off)
+  rattler_quench_every: 20   # steps; contactless grains keep only their downward velocity (0 = off)
+  # an unscaled run (s = 1) enters the final stage when its deposit has unbalanced force < this x
+  # and kinetic-energy ratio < that x the criterion's (the KE bound keeps the hand-over out of the
+  # pour, where collisions make the unbalanced force small while everything still moves)
+  handover_uf_factor: 10.0
+  handover_ke_factor: 100.0
 
 specimen:
   box_side: 0.30             # m, square box (paper: 30 cm x 30 cm cube)

@@ -55,9 +55,16 @@ for b in (B, C, D):
 O.bodies[B].state.vel = Vector3(0.1, -0.05, 0.5)
 O.bodies[B].state.angVel = Vector3(3.0, 0.0, 50.0)
 O.bodies[C].state.vel = Vector3(0.0, 0.0, -0.2)
-params = {"numerics": {"final_dt_safety": 0.3, "final_damping": 0.7, "rattler_quench_every": 1}}
+params = {"numerics": {"final_dt_safety": 0.3, "final_damping": 0.7, "rattler_quench_every": 1},
+          "walls": {"mu": math.tan(0.61)}, "material": {"mu_f": math.tan(0.61)}}
+floor_contact = [i for i in O.bodies[A].intrs() if i.isReal][0]
+floor_contact.phys.shearForce = Vector3(1e-6, 0, 0)
+EQ.set_wall_friction(0.0, math.tan(0.61))            # what the unloading does
+unload_tan = floor_contact.phys.tangensOfFrictionAngle
+unload_shear = list(floor_contact.phys.shearForce)
 EQ.enter_final_stage(params)
 text = EQ.enter_final_stage(params)    # twice, as a resumed run does
+final_tan = floor_contact.phys.tangensOfFrictionAngle
 n_quench = sum(1 for e in O.engines if getattr(e, "label", "") == EQ.RATTLER_QUENCH)
 damping = [e.damping for e in O.engines if isinstance(e, NewtonIntegrator)][0]
 dt = O.dt
@@ -89,6 +96,7 @@ e_real = sum(1 for i in O.bodies[E].intrs() if i.isReal)
 EQ._rattler_quench([O.bodies[E]], Vector3(0, 0, -9.81))
 e_after = st(E)
 print("PROBE_JSON " + json.dumps({"with": with_q, "without": without_q, "n_quench": n_quench,
+      "unload_tan": unload_tan, "unload_shear": unload_shear, "final_tan": final_tan,
       "E_before": e_before, "E_after": e_after, "E_force": e_force, "E_real": e_real,
       "damping": damping, "dt": dt, "pwave": utils.PWaveTimeStep(), "text": text, "steps": steps,
       "vC0": vC0}))
@@ -151,3 +159,9 @@ def test_quench_leaves_a_grain_in_contact_alone_even_moving_up(probe):
     assert probe["E_force"][2] < 0.5 * m * 9.81                    # carrying < half its weight
     assert before["vel"][2] > 0.2                                   # it was moving up
     assert after == before
+
+
+@pytest.mark.yade
+def test_walls_frictionless_while_unloading_and_restored_for_the_final_stage(probe):
+    assert probe["unload_tan"] == 0.0 and probe["unload_shear"] == [0.0, 0.0, 0.0]
+    assert probe["final_tan"] == pytest.approx(__import__("math").tan(0.61), rel=1e-12)

@@ -226,6 +226,24 @@ def _rattler_quench(grains, gravity):
         b.state.angVel = Vector3(0.0, 0.0, 0.0)
 
 
+def set_wall_friction(mu_wall, mu_f):
+    """Friction coefficient of every non-sphere body (walls, floor) to ``mu_wall``: on their
+    materials (new contacts) and on their existing contacts, whose friction is
+    tan(min(atan mu_wall, atan mu_f)) as YADE's Ip2 makes it; a frictionless wall contact also
+    loses its stored shear force. Idempotent."""
+    from yade import Vector3
+    walls = {b.id for b in O.bodies if b is not None and not isinstance(b.shape, Sphere)}
+    fa = math.atan(mu_wall)
+    for mid in {O.bodies[i].material.id for i in walls}:
+        O.materials[mid].frictionAngle = fa
+    tan_phi = math.tan(min(fa, math.atan(mu_f)))
+    for i in O.interactions:
+        if i.isReal and (i.id1 in walls or i.id2 in walls):
+            i.phys.tangensOfFrictionAngle = tan_phi
+            if mu_wall == 0.0:
+                i.phys.shearForce = Vector3(0.0, 0.0, 0.0)
+
+
 def enter_final_stage(params):
     """Settings of the final settling at the real density (params ``numerics``): O.dt =
     final_dt_safety * PWaveTimeStep, NewtonIntegrator damping = final_damping, and every
@@ -234,6 +252,7 @@ def enter_final_stage(params):
     import __main__
     from yade.wrapper import NewtonIntegrator, PyRunner
     nm = params["numerics"]
+    set_wall_friction(params["walls"]["mu"], params["material"]["mu_f"])   # after the unloading
     O.dt = nm["final_dt_safety"] * utils.PWaveTimeStep()
     gravity = None
     for e in O.engines:
@@ -253,17 +272,14 @@ def enter_final_stage(params):
             f"{nm['final_damping']:g}, {quench}")
 
 
-#: an unscaled deposit enters the final stage when unbalancedForce < this x unbalanced_force_max
-UNSCALED_HANDOVER_UF_FACTOR = 10.0
-
-
 def settle(params, state, ckpt, label="specimen"):
     """Deposit to equilibrium, then (density scaling s > 1 with numerics.unload_steps > 0) unload
     gradually to the real density (s halved every unload_steps steps, dt following sqrt(s)), then
     settle again at the real density with the final-stage settings (``enter_final_stage``), so
     that contacts and overlaps are those of the real grains. An unscaled run (s = 1) gets the same
-    final stage, entered once its deposit's unbalanced force is below UNSCALED_HANDOVER_UF_FACTOR x
-    the criterion's (its caged fines are what the final stage is for), so that device and
+    final stage, entered once its deposit's unbalanced force and kinetic-energy ratio are below
+    numerics.handover_uf_factor and handover_ke_factor x the criterion's (its caged fines are what
+    the final stage is for), so that device and
     reference end on the same criterion with the same settings. s > 1 with
     unload_steps = 0 stops after the deposit (measured biased: +6 % coordination, docs/specimen.md).
 
@@ -280,12 +296,15 @@ def settle(params, state, ckpt, label="specimen"):
             # Unscaled: the deposit is already at the real density, where caged fines bounce for
             # ~3e5 steps and their impacts keep the unbalanced force at 0.02-0.08 (the reason for
             # the final stage). Hand over to the final stage once the skeleton carries the load
-            # to within UNSCALED_HANDOVER_UF_FACTOR x the criterion; the full criterion is met at
-            # the end, with the final-stage settings, as for the device.
-            eq = params["equilibrium"]
+            # to within handover_uf_factor x the criterion; the full criterion is met at the end,
+            # with the final-stage settings, as for the device. The kinetic-energy bound is what
+            # keeps the hand-over out of the pour: while grains rain onto the floor, impact
+            # forces dwarf the residual ones and the unbalanced force alone reads 0.004 (smoke,
+            # t = 0.02 s); the quick reference handed over at Ek ratio 5e-4 (< 100 x 1e-5).
+            eq, nm = params["equilibrium"], params["numerics"]
             deposit_params = dict(params, equilibrium=dict(
-                eq, kinetic_energy_ratio_max=float("inf"),
-                unbalanced_force_max=UNSCALED_HANDOVER_UF_FACTOR * eq["unbalanced_force_max"]))
+                eq, kinetic_energy_ratio_max=nm["handover_ke_factor"] * eq["kinetic_energy_ratio_max"],
+                unbalanced_force_max=nm["handover_uf_factor"] * eq["unbalanced_force_max"]))
         state["deposit_equilibrium"] = run_to_equilibrium(
             deposit_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit")
         state["deposit_steps"] = int(O.iter)
@@ -296,6 +315,10 @@ def settle(params, state, ckpt, label="specimen"):
     if state["stage"] == "unload":
         print(f"[{label}] unloading from density x {state['s_now']:g} to the real density, "
               f"halving every {per_stage} steps", flush=True)
+        # Frictionless walls while unloading: with friction the walls hold the packing compressed
+        # like a cork in a bottle -- measured (smoke, s = 300, walls.mu 0.7): after unloading the
+        # floor still carried 40 x the real weight, the side walls' friction the difference.
+        set_wall_friction(params["numerics"]["unload_wall_mu"], params["material"]["mu_f"])
         t0 = t_progress = t_ckpt = time.time()
         rate = None
         while state["s_now"] > 1.0:

@@ -12,6 +12,10 @@ core porosity : Monte Carlo porosity of the domain inset by ``inset`` (m) on eve
     keeps l = 2 Dmin from the borders); 95 % interval from the binomial error of the point count.
 coordination number : 2 * (sphere-sphere contacts) / (number of spheres), walls excluded.
 relative overlap : (r1 + r2 - |x1 - x2|) / min(r1, r2) over touching pairs.
+wall loads : sum of the normal forces (N) on each wall (wall_contacts.csv) divided by the weight of
+    the grains at the real density (sum of 4/3 pi r^3 rho |g|, rho = material.density). A packing
+    at rest on a floor between frictionless walls has floor load 1; wall friction carries part of
+    the weight (floor < 1), and a packing wedged between the walls reads floor > 1.
 
 Example
 -------
@@ -67,6 +71,20 @@ def core_porosity(run, inset, n_points=200000, seed=0):
 def coordination_number(run):
     """2 * sphere-sphere contacts / spheres (walls excluded)."""
     return 2.0 * len(run["contacts"]) / len(run["spheres"])
+
+
+def wall_loads(run):
+    """{wall name: sum of its contacts' normal forces / weight of the grains} (see module doc)."""
+    import csv
+    rho = run["meta"]["params"]["material"]["density"]
+    g = float(np.linalg.norm(run["meta"]["gravity"]))
+    r = run["spheres"][:, 3]
+    weight = float(np.sum(4.0 / 3.0 * math.pi * r ** 3)) * rho * g
+    loads = {}
+    with open(os.path.join(run["folder"], "wall_contacts.csv")) as fh:
+        for row in csv.DictReader(fh):
+            loads[row["wall"]] = loads.get(row["wall"], 0.0) + float(row["fn"])
+    return {k: v / weight for k, v in loads.items()}
 
 
 def relative_overlaps(run):

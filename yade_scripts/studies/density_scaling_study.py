@@ -75,7 +75,8 @@ def compare(rows_dev, rows_ref):
     seed scatter is the same with and without the device)."""
     out = {}
     nd, nr = len(rows_dev), len(rows_ref)
-    for q in ("domain_porosity", "core_porosity", "coordination_number", "max_rel_overlap",
+    for q in ("domain_porosity", "core_porosity", "coordination_number", "mean_contact_fn",
+              "floor_load_over_weight", "side_walls_load_over_weight", "max_rel_overlap",
               "wall_time_s", "particle_steps_per_s"):
         md, sd_d = stats([r[q] for r in rows_dev])
         mr, sd_r = stats([r[q] for r in rows_ref])
@@ -97,11 +98,15 @@ def measure(folder, seed):
     dmin = 2 * run["spheres"][:, 3].min()
     core, ci = packing.core_porosity(run, inset=2 * dmin)
     perf = run["meta"].get("performance", {})
+    loads = packing.wall_loads(run)
     return {"seed": seed, "n_spheres": len(run["spheres"]),
             "domain_porosity": packing.domain_porosity(run),
             "core_porosity": core, "core_porosity_ci95": ci,
             "coordination_number": packing.coordination_number(run),
             "max_rel_overlap": float(packing.relative_overlaps(run).max()),
+            "mean_contact_fn": float(run["contacts"][:, 8].mean()),
+            "floor_load_over_weight": loads.get("floor", 0.0),
+            "side_walls_load_over_weight": sum(v for k, v in loads.items() if k != "floor"),
             "steps": run["meta"]["steps"], "simulated_time_s": run["meta"]["simulated_time"],
             "wall_time_s": run["meta"]["wall_time"],
             "particle_steps_per_s": perf.get("particle_steps_per_s")}
@@ -165,8 +170,10 @@ def main():
             print(f"{q:22s} {c['device_mean']:12.4g} +- {c['device_sd']:<7.2g}{c['reference_mean']:12.4g}"
                   f" +- {c['reference_sd']:<7.2g}{c['difference']:9.3g} {c['two_se_of_difference']:10.3g}  "
                   f"{'yes' if c['within_scatter'] else 'NO'}")
-    with open(os.path.join(a.out, "summary.json"), "w") as fh:
+    tmp = os.path.join(a.out, "summary.json.tmp")
+    with open(tmp, "w") as fh:
         json.dump(summary, fh, indent=2)
+    os.replace(tmp, os.path.join(a.out, "summary.json"))
     print(f"\nwritten {os.path.join(a.out, 'summary.json')}")
 
 
