@@ -27,8 +27,8 @@ numerics:
   dt_safety: 0.4             # dt = dt_safety * PWaveTimeStep (rolling stiffness needs < 0.5)
   density_scaling: 1.0       # time-saving device: grain mass and weight x s (= kn / s); dt x sqrt(s)
   unload_steps: 0            # > 0: after a scaled deposit, halve s every this many steps down to 1, settle again
-  unload_wall_mu: 0.0        # wall friction while unloading (walls.mu again afterwards): with walls.mu the
-                             # walls hold the packing compressed as a cork (smoke s = 300: floor 40 x weight)
+  unload_frictionless_halvings: 100  # walls frictionless during the last this many halvings (100 = all); with
+                             # friction they hold the packing compressed as a cork (smoke s 300: floor 40 x weight)
   # final settling at the real density (after the unloading; unscaled runs get it too), docs/specimen.md:
   final_dt_safety: 0.3       # dt = this * PWaveTimeStep: at the real density 0.6 PW grew unstable (quick GSD)
   final_damping: 0.7         # local damping of the final settling only (the skeleton is already formed)

@@ -317,11 +317,16 @@ def settle(params, state, ckpt, label="specimen"):
               f"halving every {per_stage} steps", flush=True)
         # Frictionless walls while unloading: with friction the walls hold the packing compressed
         # like a cork in a bottle -- measured (smoke, s = 300, walls.mu 0.7): after unloading the
-        # floor still carried 40 x the real weight, the side walls' friction the difference.
-        set_wall_friction(params["numerics"]["unload_wall_mu"], params["material"]["mu_f"])
+        # floor still carried 40 x the real weight, the side walls' friction the difference, and
+        # the mean contact force was 33 x the unscaled one. Releasing the cork late (only the last
+        # halving frictionless) opened contacts: coordination -10 % (docs/specimen.md).
+        frictionless_last = int(params["numerics"]["unload_frictionless_halvings"])
         t0 = t_progress = t_ckpt = time.time()
         rate = None
         while state["s_now"] > 1.0:
+            remaining = math.ceil(math.log2(state["s_now"]) - 1e-12)     # halvings left, this one included
+            set_wall_friction(0.0 if remaining <= frictionless_last else params["walls"]["mu"],
+                              params["material"]["mu_f"])
             new = max(1.0, state["s_now"] / 2.0)
             rescale_grain_density(new / state["s_now"])
             state["s_now"] = new

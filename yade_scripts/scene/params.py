@@ -59,7 +59,7 @@ RANGES = {
     "numerics.dt_safety": (0.0, 1.0, "-", False),
     "numerics.density_scaling": (1.0, 1.0e6, "-", True),
     "numerics.unload_steps": (0, None, "steps", True),
-    "numerics.unload_wall_mu": (0.0, 10.0, "-", True),
+    "numerics.unload_frictionless_halvings": (0, None, "-", True),
     "numerics.final_dt_safety": (0.0, 1.0, "-", False),
     "numerics.final_damping": (0.0, 0.99, "-", True),
     "numerics.rattler_quench_every": (0, None, "steps", True),
