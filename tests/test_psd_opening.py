@@ -318,3 +318,67 @@ def test_ball_through_point_is_globally_optimal(r_min, r_max, n, edge, seed):
     ref = dense_direction_lower_bound(op.solid, x)
     short = (ref - P) / (2 * r.min())
     assert np.sum(short > 1e-9) == 0, (np.sum(short > 1e-9), short.max())
+
+
+def test_caps_cover_against_dense_directions():
+    """caps_cover(level) proves min_u H(u) >= level: it must say True below the minimum of H
+    over 20,000 directions (minus the grid's error) and False above it."""
+    from scoria.psd_opening import _inverted, caps_cover, fibonacci_directions
+    c, r = power_law_rsa(300, 30.0, 0.425, 9.5, 8)
+    solid = SolidDistance(c, r)
+    rng = np.random.default_rng(8)
+    x = rng.uniform(8, 22, (4000, 3))
+    x = x[solid.rho(x) > 0][:300]
+    a, b = _inverted(solid, x, solid.nearest(x, 8))
+    dirs = fibonacci_directions(20000)
+    Hmin = np.array([(a[i][None] + dirs @ b[i].T).max(axis=1).min() for i in range(len(x))])
+    # the grid's spacing (~0.025 rad) bounds how far below the grid minimum the true one is
+    grid_err = 0.03 * np.sqrt(np.einsum("nkd,nkd->nk", b, b)).max(axis=1)
+    below = caps_cover(a, b, Hmin - grid_err)
+    above = caps_cover(a, b, Hmin * 1.001)
+    assert not above.any()                         # never claims a cover the grid disproves
+    assert below.mean() > 0.9, below.mean()        # and proves it where it holds
+
+
+@pytest.mark.parametrize("seed", [5])
+def test_skipping_the_ball_through_x_changes_nothing(seed):
+    """The fast path (skip the search for the ball through x where the caps of the
+    neighbours prove it cannot beat the best ball found) gives the same P as the full
+    search on a ratio-22 packing, and does skip (else this test would test nothing)."""
+    c, r = power_law_rsa(1500, 75.0, 0.425, 9.5, seed)
+    op = Opening(c, r)
+    lo, hi = c.min(axis=0) + 0.25 * np.ptp(c, axis=0), c.max(axis=0) - 0.25 * np.ptp(c, axis=0)
+    x = random_void_points(op, lo, hi, 1500, seed=seed)
+    P_fast = op.diameters(x)[0]
+    assert op.n_skipped > 0.1 * len(x), op.n_skipped
+    op.skip_through = False
+    P_full = op.diameters(x)[0]
+    diff = np.abs(P_fast - P_full) / (2 * r.min())
+    assert diff.max() <= 1e-9, (np.sum(diff > 1e-9), diff.max())
+
+
+def test_explored_vertices_are_local_maxima_and_help():
+    """Every vertex the exploration adds is a local maximum of rho (empty by brute force over
+    all spheres, centre in the hull of its 4 contact directions, checked by perturbing it),
+    and on a ratio-22 packing some points' P grows with them (without the per-point
+    refinement, which finds some of them again from each point)."""
+    from scoria.psd_opening import _radius_limit, neighbour_vertices
+    c, r = power_law_rsa(1500, 75.0, 0.425, 9.5, 6)
+    base = Opening(c, r, explore=False, refine=False)
+    nc, nr = neighbour_vertices(base.solid, base.vertex_centres, base.vertex_radii,
+                                _radius_limit(base.solid))
+    assert len(nr) > 0
+    gap = np.linalg.norm(nc[:, None] - c[None], axis=2) - r[None]
+    assert np.all(gap.min(axis=1) >= nr * (1 - 1e-9))                       # empty
+    assert np.all(np.sort(gap, axis=1)[:, 3] <= nr * (1 + 1e-9))            # tangent to 4
+    rng = np.random.default_rng(0)
+    for _ in range(50):                                                     # local maximum
+        step = rng.normal(size=nc.shape)
+        step *= (1e-4 * nr / np.linalg.norm(step, axis=1))[:, None]
+        moved = (np.linalg.norm(nc[:, None] + step[:, None] - c[None], axis=2) - r[None]).min(axis=1)
+        assert np.all(moved <= nr * (1 + 1e-12))
+    op = Opening(c, r, refine=False)
+    lo, hi = c.min(axis=0) + 0.25 * np.ptp(c, axis=0), c.max(axis=0) - 0.25 * np.ptp(c, axis=0)
+    x = random_void_points(op, lo, hi, 1500, seed=6)
+    gain = (op.diameters(x)[0] - base.diameters(x)[0]) / (2 * r.min())
+    assert gain.min() >= -1e-9 and gain.max() > 1e-9, (gain.min(), gain.max())

@@ -24,7 +24,11 @@ A. x lies strictly inside it: then c is a local maximum of rho, i.e. a vertex of
    is dual to neither triangulation. Seeds that reach the same centre are stepped once; no
    step is taken to a radius above the bounding-box diagonal of the centres (no local
    maximum is bigger: it lies in the hull of its 4 centres). Each ball's radius is then
-   ``rho(c)`` recomputed exactly. ``P_A(x)`` = largest vertex ball containing x (k-d trees
+   ``rho(c)`` recomputed exactly. The seeds miss some vertices (next to found ones in the
+   big pores), so the build then explores: from every vertex, both tangent balls of every 4
+   of its 6 nearest spheres; the empty local maxima among them are added and explored in
+   turn until none is new (:func:`neighbour_vertices`; +15 % vertices on the benchmark
+   packing). ``P_A(x)`` = largest vertex ball containing x (k-d trees
    per radius class; classes with no ball reaching the points' bounding box are skipped).
 
 B. x lies on its boundary. Invert space about x (``y = (c - x)/|c - x|^2``): balls through
@@ -48,6 +52,12 @@ B. x lies on its boundary. Invert space about x (``y = (c - x)/|c - x|^2``): bal
    (up to ``N_CERT_ROUNDS`` times). Only balls the local search found void are certified
    (the others are redone with more neighbours first).
 
+Skipping B: the same cap test over the 16 neighbours at the level ``1/(2 r)``, with r the
+best ball found without B (rho(x), A, the refinement from x), proves ``min H >= 1/(2 r)``
+where the caps cover the sphere (H over a subset is lower), so no ball through x beats r and
+B is not searched (:func:`caps_cover`; candidates within 1e-9 of the level count as
+uncovered, so rounding can only cancel a skip). Skipped: ~40 % of the benchmark's points.
+
 ``P(x) = 2 max(rho(x), P_A/2, P_B/2)``. The neighbours used in B are the 16 spheres
 nearest to x by surface; every ball found in B is re-verified with the exact rho of the
 whole packing (spheres outside the cmc included), redone with 32, then 96 neighbours if it fails,
@@ -58,7 +68,9 @@ every P(x) reported is certified: a void ball of that diameter containing x exis
 whenever a ball found with some neighbour set certified void (not for the rare bisected
 ones) within ``N_CERT_ROUNDS`` re-polishes (the minimum of H over a subset of the spheres is <= the
 true one, and the certified ball attains it); P_A relies on the vertex set and the local
-refinement. The tests check against brute force over fine grids of candidate centres
+refinement (from x, from the ball through x and the local search's ball; for skipped points
+from the balls along the 2 best coarse directions and the vertex ball's centre instead).
+The tests check against brute force over fine grids of candidate centres
 (simple cubic lattice, random polydisperse packings), certified balls through x over 2,000
 directions (radius ratio 22), the analytic FCC hole sizes and a voxel method.
 
@@ -71,6 +83,7 @@ directions (radius ratio 22), the analytic FCC hole sizes and a voxel method.
 """
 import functools
 import itertools
+import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -96,6 +109,8 @@ N_CERT_ROUNDS = 40
 CERT_CHUNK = 128
 #: caps every certification candidate is tested against before all the others
 N_PREFILTER = 4
+#: relative slack of the skip test (:func:`caps_cover`): near-ties are searched, not skipped
+SKIP_SLACK = 1e-9
 CHUNK = 4096
 #: the 15 ways to pick 4 of 6 spheres
 _QUADS6 = np.array(list(itertools.combinations(range(6), 4)))
@@ -104,6 +119,8 @@ VERTEX_CHUNK = 100000
 STEP_CHUNK = 20000
 #: classes with at most this many balls near the query points are checked by brute force
 BRUTE_BALLS = 32
+#: rounds of the exploration from known vertices to neighbouring ones (see neighbour_vertices)
+N_EXPLORE_ROUNDS = 20
 
 
 def fibonacci_directions(n):
@@ -294,6 +311,74 @@ def vertex_balls(solid, simplices=None, progress_stream=None):
     if progress_stream is not None:
         prog.done()
     return cen, rho
+
+
+def _unique_centres(cen, scale):
+    """Indices of the first ball of each group of equal centres (to ``scale`` m), sorted."""
+    q = np.round(cen / scale).astype(np.int64)
+    _, first = np.unique(q, axis=0, return_index=True)
+    return np.sort(first)
+
+
+def neighbour_vertices(solid, cen, rad, r_limit=np.inf, rounds=N_EXPLORE_ROUNDS):
+    """Local maxima of rho next to known ones: the exploration step of the vertex build.
+
+    For polydisperse packings some Apollonius vertices (local maxima of rho) are the tangent
+    ball of no tetrahedron of either triangulation and no seed climbs to them; they sit next
+    to known vertices in the big pores (measured on the benchmark packing: the 4 spheres of
+    most missed vertices are among the 6 nearest to a known vertex's centre). So, from each
+    known vertex (centres (m, 3), radii (m,) m), both tangent balls of every 4 of its 6
+    nearest spheres are tried; an empty one (exact rho) whose centre lies in the hull of its
+    contact directions is a local maximum. New ones are explored in turn, until none is new
+    (at most ``rounds``; the benchmark packing closes after 8 rounds: +26,847 vertices to
+    175,469, of which 24,798 in the first round).
+    Returns the new centres (k, 3) and exact radii (k,) only.
+    """
+    scale = 1e-7 * solid.radii.min()
+    known_c, known_r = [cen], [rad]
+    front = cen
+    new_c, new_r = [], []
+    for _ in range(rounds):
+        if not len(front):
+            break
+        found_c, found_r = [], []
+        for s0 in range(0, len(front), STEP_CHUNK):
+            c = front[s0:s0 + STEP_CHUNK]
+            nb = solid.nearest(c, 12)
+            quad = nb[:, :6][:, _QUADS6]                                 # (g, 15, 4)
+            c1, r1, c2, r2 = tangent_balls(solid.centres[quad].reshape(-1, 4, 3),
+                                           solid.radii[quad].reshape(-1, 4), both=True)
+            cc = np.concatenate([c1, c2])
+            rr = np.concatenate([r1, r2])
+            qq = np.concatenate([quad.reshape(-1, 4)] * 2)
+            nbq = np.concatenate([np.repeat(nb, 15, axis=0)] * 2)
+            ok = np.isfinite(rr) & (rr <= r_limit)
+            cc, rr, qq, nbq = cc[ok], rr[ok], qq[ok], nbq[ok]
+            # empty over the 12 nearest first (cheap), local maximum, then exactly empty
+            diff = cc[:, None, :] - solid.centres[nbq]
+            dd = np.sqrt(np.einsum("mkd,mkd->mk", diff, diff)) - solid.radii[nbq]
+            ok = (dd.min(axis=1) >= rr * (1 - 1e-9)) & _is_local_max(solid, cc, qq)
+            cc, rr = cc[ok], rr[ok]
+            first = _unique_centres(cc, scale)
+            cc, rr = cc[first], rr[first]
+            exact = solid.rho(cc)
+            ok = exact >= rr * (1 - 1e-9)
+            found_c.append(cc[ok])
+            found_r.append(exact[ok])
+        fc, fr = np.concatenate(found_c), np.concatenate(found_r)
+        # keep only centres not known yet
+        allc = np.concatenate(known_c + [fc])
+        first = _unique_centres(allc, scale)
+        n_known = len(allc) - len(fc)
+        fresh = first[first >= n_known] - n_known
+        front = fc[fresh]
+        known_c.append(front)
+        known_r.append(fr[fresh])
+        new_c.append(front)
+        new_r.append(fr[fresh])
+    if not new_c:
+        return np.zeros((0, 3)), np.zeros(0)
+    return np.concatenate(new_c), np.concatenate(new_r)
 
 
 def _radius_limit(solid):
@@ -632,7 +717,7 @@ def _polish(a, b, support, u, Hu, T):
     return u, Hu
 
 
-def _uncovered_direction(a, b, level):
+def _uncovered_direction(a, b, level, slack=1e-12):
     """A direction v with H(v) = max_k (a_k + b_k . v) <= ``level`` (n,), if one exists.
 
     {H < level} is the sphere minus the caps {b_k . u >= level - a_k}. If it is not empty
@@ -690,7 +775,7 @@ def _uncovered_direction(a, b, level):
             circ = cth[..., None] * bh + np.sqrt(1.0 - cth * cth)[..., None] * perp
             cand = np.concatenate([u0 + t * w, u0 - t * w, circ], axis=1)
             pre = (A[:, None, :npre] + cand @ B[:, :npre].transpose(0, 2, 1)).max(axis=2)
-        lvl = level[blk, None] * (1 + 1e-12)
+        lvl = level[blk, None] * (1 + slack)
         i, q = np.nonzero((pre <= lvl) & np.all(np.isfinite(cand), axis=2))
         if not i.size:
             continue
@@ -731,6 +816,25 @@ def _certify_global(a, b, u, Hu):
     return u, Hu
 
 
+def caps_cover(a, b, level, slack=SKIP_SLACK):
+    """Whether ``min_{|u|=1} max_k (a_k + b_k . u) >= level`` (n,) is proven, for terms a
+    (n, K), b (n, K, 3): the caps ``{b_k . u >= level - a_k}`` cover the sphere.
+
+    A subset of the spheres has a lower H than all of them, so where this holds for the
+    neighbours of x, no void ball through x has a radius above 1/(2 level). Test of
+    :func:`_uncovered_direction` (crossings of two cap circles, one point per circle), with
+    every candidate within ``slack`` (relative) of the level counted as uncovered: rounding
+    can only make it answer False. No cap at all: False.
+    """
+    has_cap = np.any(a + np.sqrt(_dot(b, b)) > level[:, None], axis=1)
+    out = np.zeros(len(a), bool)
+    i = np.nonzero(has_cap & np.isfinite(level) & (level > 0))[0]
+    if i.size:
+        _, Hv = _uncovered_direction(a[i], b[i], level[i], slack=slack)
+        out[i] = ~(Hv <= level[i] * (1 + slack))
+    return out
+
+
 _DIRS = fibonacci_directions(48)
 
 
@@ -744,27 +848,39 @@ class Opening:
         packing's hull); default the packing's bounding-box diagonal.
     refine : also ascend from each point's best ball through it to the nearest local
         maximum of rho (finds vertices no tetrahedron seed reached; costs ~2x).
+    explore : add the local maxima next to the known ones (:func:`neighbour_vertices`; the
+        seeds alone miss some: 15 % of the vertices, 0.07 % of the points' P short by up to
+        0.2 Dmin on the benchmark packing).
+    skip_through : skip the search for the ball through x where it provably cannot beat
+        the best ball already found (:func:`caps_cover`; the results do not depend on it).
     workers : threads (1 = single core): the k-d tree queries of the build use ``workers``
         threads (scipy), :meth:`diameters` runs ``workers`` chunks of points at once
         (numpy and scipy release the GIL in their loops). Results do not depend on it.
     """
 
-    def __init__(self, centres, radii, cap=None, refine=True, progress_stream=None, workers=1):
+    def __init__(self, centres, radii, cap=None, refine=True, progress_stream=None, workers=1,
+                 explore=True, skip_through=True):
         self.refine = refine
+        self.skip_through = skip_through
+        #: points whose search for a ball through x was skipped / all points, so far
+        self.n_skipped = 0
+        self.n_points = 0
+        self._count_lock = threading.Lock()
         self.workers = max(1, int(workers))
         self.solid = SolidDistance(centres, radii, workers=self.workers)
         if len(self.solid.radii) < 5:
             raise ValueError("the opening needs at least 5 spheres (one Delaunay tetrahedron)")
         vc, vr = vertex_balls(self.solid, progress_stream=progress_stream)
         self._tri = None
-        # the point loop parallelises over chunks instead of inside each query
-        self.solid.workers = 1
         # Many seeds climb to the same vertex: keep one ball per centre (the containment
         # queries would otherwise saturate on copies).
-        q = np.round(vc / (1e-7 * self.solid.radii.min())).astype(np.int64)
-        _, first = np.unique(q, axis=0, return_index=True)
-        first.sort()
+        first = _unique_centres(vc, 1e-7 * self.solid.radii.min())
         vc, vr = vc[first], vr[first]
+        if explore:
+            nc, nr = neighbour_vertices(self.solid, vc, vr, _radius_limit(self.solid))
+            vc, vr = np.concatenate([vc, nc]), np.concatenate([vr, nr])
+        # the point loop parallelises over chunks instead of inside each query
+        self.solid.workers = 1
         self.vertex_centres, self.vertex_radii = vc, vr
         self.vertices = BallSet(vc, vr)
         ext = self.solid.centres.max(axis=0) - self.solid.centres.min(axis=0)
@@ -804,8 +920,64 @@ class Opening:
 
     def _chunk(self, x):
         solid = self.solid
+        n = len(x)
+        with self._count_lock:
+            self.n_points += n
         rho_x = solid.rho(x)
         nb = solid.nearest(x, N_NEIGHBOURS)
+        # the ball centred at x, then the largest vertex ball containing x (A)
+        r = rho_x.copy()
+        cen = x.copy()
+        a_val, a_arg = self.vertices.max_containing(x)
+        use_a = a_val > r
+        r = np.where(use_a, a_val, r)
+        cen = np.where(use_a[:, None], self.vertex_centres[np.maximum(a_arg, 0)], cen)
+        if self.refine:
+            # Balls tangent to 4 of the 6 spheres nearest to the point: they catch local
+            # maxima of rho that contain x but are missing from the vertex set.
+            self._refine_from(x, x, r, cen, nb)
+        search = np.arange(n)
+        if self.skip_through:
+            # No ball through x can beat r where the caps of the 16 neighbours cover the
+            # sphere at the level 1/(2r) (their H alone is >= 1/(2r) in every direction).
+            a, b = _inverted(solid, x, nb)
+            skip = caps_cover(a, b, 0.5 / r)
+            search = np.nonzero(~skip)[0]
+            with self._count_lock:
+                self.n_skipped += int(skip.sum())
+            if self.refine and skip.any():
+                # the search's balls also seed the refinement below; in their place, the
+                # balls through x along the 2 best of the 48 coarse directions, and the
+                # vertex ball's centre
+                k = np.nonzero(skip)[0]
+                Hall = a[k][:, None, :] + (b[k] @ _DIRS.T).transpose(0, 2, 1)
+                H = Hall.max(axis=2)
+                for col in np.argsort(H, axis=1)[:, :2].T:
+                    sk = np.minimum(_radius(H[np.arange(len(k)), col]), self.cap)
+                    self._refine_from(x[k] + sk[:, None] * _DIRS[col], x[k], r[k], cen[k], out=k,
+                                      r_all=r, cen_all=cen)
+                self._refine_from(cen[k], x[k], r[k], cen[k], out=k, r_all=r, cen_all=cen)
+        if search.size:
+            rs, cs, c_local = self._through(x[search], nb[search])
+            better = rs > r[search]
+            r[search[better]] = rs[better]
+            cen[search[better]] = cs[better]
+            if self.refine:
+                # from the best ball through x, and from the local search's ball where the
+                # global one moved away
+                moved = np.linalg.norm(c_local - cs, axis=1) > 1e-9 * (1.0 + rs)
+                xs = x[search]
+                self._refine_from(cs, xs, r[search], cen[search], out=search, r_all=r, cen_all=cen)
+                m = np.nonzero(moved)[0]
+                if m.size:
+                    self._refine_from(c_local[m], xs[m], r[search[m]], cen[search[m]], out=search[m],
+                                      r_all=r, cen_all=cen)
+        return 2.0 * r, cen
+
+    def _through(self, x, nb):
+        """Largest certified void ball through each point x (n, 3): radii (n,) m, centres
+        (n, 3), and the local search's centres (n, 3) (see :func:`_void_ball_through`)."""
+        solid = self.solid
         s, u, void, fb_s, fb_u, c_local = _void_ball_through(solid, x, nb, self.cap)
         still = np.nonzero(~void)[0]
         # A sphere beyond the neighbours cuts the ball: redo with more of them (98.6 % of
@@ -824,40 +996,28 @@ class Opening:
             s[still] = _bisect_ray(solid, x[still], u[still], s[still])
             back = fb_s[still] > s[still]
             s[still[back]], u[still[back]] = fb_s[still[back]], fb_u[still[back]]
-        c = x + s[:, None] * u
-        r = s
-        cen = c
-        a_val, a_arg = self.vertices.max_containing(x)
-        use_a = a_val > r
-        r = np.where(use_a, a_val, r)
-        cen = np.where(use_a[:, None], self.vertex_centres[np.maximum(a_arg, 0)], cen)
-        if self.refine:
-            # Balls tangent to 4 of the 6 spheres nearest to the point, to its best ball
-            # through it, or to the local search's ball where the global one moved away:
-            # they catch local maxima of rho that contain x but that no tetrahedron seed
-            # reached (polydisperse packings).
-            moved = np.linalg.norm(c_local - c, axis=1) > 1e-9 * (1.0 + s)
-            c_moved = np.where(moved[:, None], c_local, np.nan)
-            for start, near in ((x, nb), (c, None), (c_moved, None)):
-                fin = np.all(np.isfinite(start), axis=1)
-                vr, vc = _tangent_containing(solid, start[fin], x[fin], r[fin],
-                                             nb=None if near is None else near[fin])
-                full = np.full(len(x), -np.inf)
-                full[fin] = vr
-                gain = full > r
-                if gain.any():
-                    cfull = np.zeros((len(x), 3))
-                    cfull[fin] = vc
-                    exact = solid.rho(cfull[gain])
-                    okg = (exact >= full[gain] * (1 - CERT_TOL)) & \
-                        (np.linalg.norm(cfull[gain] - x[gain], axis=1) <= exact)
-                    gi = np.nonzero(gain)[0][okg]
-                    r[gi] = exact[okg]
-                    cen[gi] = cfull[gi]
-        use_x = rho_x > r
-        r = np.where(use_x, rho_x, r)
-        cen = np.where(use_x[:, None], x, cen)
-        return 2.0 * r, cen
+        return s, x + s[:, None] * u, c_local
+
+    def _refine_from(self, start, x, r, cen, nb=None, out=None, r_all=None, cen_all=None):
+        """Raise the best radii r (n,) and centres cen (n, 3) of points x in place (or rows
+        ``out`` of r_all / cen_all) to the largest exactly void ball tangent to 4 of the 6
+        spheres nearest to ``start`` (n, 3) that contains x (:func:`_tangent_containing`)."""
+        solid = self.solid
+        fin = np.nonzero(np.all(np.isfinite(start), axis=1))[0]
+        vr, vc = _tangent_containing(solid, start[fin], x[fin], r[fin],
+                                     nb=None if nb is None else nb[fin])
+        gain = vr > r[fin]
+        if not gain.any():
+            return
+        exact = solid.rho(vc[gain])
+        okg = (exact >= vr[gain] * (1 - CERT_TOL)) & \
+            (np.linalg.norm(vc[gain] - x[fin][gain], axis=1) <= exact)
+        gi = fin[gain][okg]
+        r[gi] = exact[okg]
+        cen[gi] = vc[gain][okg]
+        if out is not None:
+            r_all[out[gi]] = r[gi]
+            cen_all[out[gi]] = cen[gi]
 
 
 def _tangent_containing(solid, start, x, above, n_near=12, nb=None):
