@@ -320,6 +320,31 @@ def _unique_centres(cen, scale):
     return np.sort(first)
 
 
+def _explore_step(solid, c, r_limit, scale):
+    """Empty local maxima among both tangent balls of every 4 of the 6 spheres nearest to
+    each centre c (m, 3): centres (k, 3), exact radii (k,) (see :func:`neighbour_vertices`)."""
+    nb = solid.nearest(c, 12)
+    quad = nb[:, :6][:, _QUADS6]                                 # (g, 15, 4)
+    c1, r1, c2, r2 = tangent_balls(solid.centres[quad].reshape(-1, 4, 3),
+                                   solid.radii[quad].reshape(-1, 4), both=True)
+    cc = np.concatenate([c1, c2])
+    rr = np.concatenate([r1, r2])
+    qq = np.concatenate([quad.reshape(-1, 4)] * 2)
+    nbq = np.concatenate([np.repeat(nb, 15, axis=0)] * 2)
+    ok = np.isfinite(rr) & (rr <= r_limit)
+    cc, rr, qq, nbq = cc[ok], rr[ok], qq[ok], nbq[ok]
+    # empty over the 12 nearest first (cheap), local maximum, then exactly empty
+    diff = cc[:, None, :] - solid.centres[nbq]
+    dd = np.sqrt(np.einsum("mkd,mkd->mk", diff, diff)) - solid.radii[nbq]
+    ok = (dd.min(axis=1) >= rr * (1 - 1e-9)) & _is_local_max(solid, cc, qq)
+    cc, rr = cc[ok], rr[ok]
+    first = _unique_centres(cc, scale)
+    cc, rr = cc[first], rr[first]
+    exact = solid.rho(cc)
+    ok = exact >= rr * (1 - 1e-9)
+    return cc[ok], exact[ok]
+
+
 def neighbour_vertices(solid, cen, rad, r_limit=np.inf, rounds=N_EXPLORE_ROUNDS):
     """Local maxima of rho next to known ones: the exploration step of the vertex build.
 
@@ -341,30 +366,10 @@ def neighbour_vertices(solid, cen, rad, r_limit=np.inf, rounds=N_EXPLORE_ROUNDS)
     for _ in range(rounds):
         if not len(front):
             break
-        found_c, found_r = [], []
-        for s0 in range(0, len(front), STEP_CHUNK):
-            c = front[s0:s0 + STEP_CHUNK]
-            nb = solid.nearest(c, 12)
-            quad = nb[:, :6][:, _QUADS6]                                 # (g, 15, 4)
-            c1, r1, c2, r2 = tangent_balls(solid.centres[quad].reshape(-1, 4, 3),
-                                           solid.radii[quad].reshape(-1, 4), both=True)
-            cc = np.concatenate([c1, c2])
-            rr = np.concatenate([r1, r2])
-            qq = np.concatenate([quad.reshape(-1, 4)] * 2)
-            nbq = np.concatenate([np.repeat(nb, 15, axis=0)] * 2)
-            ok = np.isfinite(rr) & (rr <= r_limit)
-            cc, rr, qq, nbq = cc[ok], rr[ok], qq[ok], nbq[ok]
-            # empty over the 12 nearest first (cheap), local maximum, then exactly empty
-            diff = cc[:, None, :] - solid.centres[nbq]
-            dd = np.sqrt(np.einsum("mkd,mkd->mk", diff, diff)) - solid.radii[nbq]
-            ok = (dd.min(axis=1) >= rr * (1 - 1e-9)) & _is_local_max(solid, cc, qq)
-            cc, rr = cc[ok], rr[ok]
-            first = _unique_centres(cc, scale)
-            cc, rr = cc[first], rr[first]
-            exact = solid.rho(cc)
-            ok = exact >= rr * (1 - 1e-9)
-            found_c.append(cc[ok])
-            found_r.append(exact[ok])
+        parts = _map_chunks(lambda sl: _explore_step(solid, front[sl], r_limit, scale),
+                            len(front), STEP_CHUNK, solid)
+        found_c = [p[0] for p in parts]
+        found_r = [p[1] for p in parts]
         fc, fr = np.concatenate(found_c), np.concatenate(found_r)
         # keep only centres not known yet
         allc = np.concatenate(known_c + [fc])
@@ -433,17 +438,31 @@ def _same_centre(cen, scale):
     return first, inv.reshape(-1)
 
 
+def _map_chunks(fn, n, chunk, solid):
+    """``[fn(slice) for each chunk of range(n)]``, in order; on ``solid.workers`` threads
+    (numpy and scipy release the GIL in their loops), each chunk's k-d queries then on one."""
+    slices = [slice(s0, min(n, s0 + chunk)) for s0 in range(0, n, chunk)]
+    workers = solid.workers
+    if workers <= 1 or len(slices) < 2:
+        return [fn(sl) for sl in slices]
+    solid.workers = 1
+    try:
+        with ThreadPoolExecutor(workers) as pool:
+            return list(pool.map(fn, slices))
+    finally:
+        solid.workers = workers
+
+
 def _grouped_steps(step, solid, cen, rho, active, r_limit, *args):
     """Apply ``step`` (a deterministic function of the centre) once per group of equal
     centres among ``active``, in chunks of STEP_CHUNK; move the balls that went uphill.
     Returns the indices of the moved balls."""
     first, group = _same_centre(cen[active], 1e-9 * solid.radii.min())
     rep = active[first]
-    new_c = np.full((len(rep), 3), np.nan)
-    new_r = np.full(len(rep), -np.inf)
-    for s0 in range(0, len(rep), STEP_CHUNK):
-        sl = slice(s0, s0 + STEP_CHUNK)
-        new_c[sl], new_r[sl] = step(solid, cen[rep[sl]], rho[rep[sl]], r_limit, *args)
+    parts = _map_chunks(lambda sl: step(solid, cen[rep[sl]], rho[rep[sl]], r_limit, *args),
+                        len(rep), STEP_CHUNK, solid)
+    new_c = np.concatenate([p[0] for p in parts]) if parts else np.zeros((0, 3))
+    new_r = np.concatenate([p[1] for p in parts]) if parts else np.zeros(0)
     up = ((new_r > rho[rep] * (1 + 1e-12)) & (new_r <= r_limit))[group]
     moved = active[up]
     cen[moved], rho[moved] = new_c[group[up]], new_r[group[up]]
@@ -593,10 +612,10 @@ def _active_candidates(A, B, valid):
         g2 = B[:, i] - B[:, k]
         rhs = (A[:, j] - A[:, i])[..., None]
         rhs2 = (A[:, k] - A[:, i])[..., None]
-        w = np.cross(g, g2)
+        w = _cross(g, g2)
         ww = _dot(w, w)
         # min-norm solution of [g; g2] u = [rhs; rhs2], then the two unit vectors along w
-        u0 = (rhs * np.cross(g2, w) + rhs2 * np.cross(w, g)) / ww[..., None]
+        u0 = (rhs * _cross(g2, w) + rhs2 * _cross(w, g)) / ww[..., None]
         t = np.sqrt((1.0 - _dot(u0, u0)) / ww)[..., None]
         ok = (valid[:, i] & valid[:, j] & valid[:, k])[..., None]
         tp = np.where(ok, u0 + t * w, np.nan)
