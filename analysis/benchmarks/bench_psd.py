@@ -22,7 +22,7 @@ with a k-d tree and against the rest of its batch). Then:
 Progress lines with ETA on stderr; the JSON result is written only at the end (atomically):
 Ctrl-C leaves no partial output. Run:
     .venv/bin/python analysis/benchmarks/bench_psd.py [--points N] [--spheres N] [--workers W]
-        [--json OUT.json]
+        [--skip-through] [--compare-skip N] [--no-voxel] [--json OUT.json]
 """
 import argparse
 import json
@@ -144,6 +144,37 @@ def voxel_comparison(op, C, R, centre, seed, build_share_s):
     return out
 
 
+def skip_comparison(op, pts, dmin, reps=3):
+    """P(x) with and without skipping the ball-through-x search, alternated ``reps`` times on
+    the same points (CPU time ratios, robust to the machine's load only in this form)."""
+    keep = op.skip_through, op.workers
+    op.workers = 1
+    times = {False: [], True: []}
+    P = {}
+    try:
+        for _ in range(reps):
+            for skip in (False, True):
+                op.skip_through = skip
+                op.n_skipped = op.n_points = 0
+                t = time.process_time()
+                P[skip] = op.diameters(pts)[0]
+                times[skip].append(time.process_time() - t)
+                if skip:
+                    skipped = op.n_skipped / op.n_points
+    finally:
+        op.skip_through, op.workers = keep
+    ratios = [a / b for a, b in zip(times[False], times[True])]
+    d = (P[True] - P[False]) / dmin
+    out = {"points": len(pts), "cpu_no_skip_s": times[False], "cpu_skip_s": times[True],
+           "speedup": ratios, "skipped_fraction": skipped, "n_lower": int(np.sum(d < -1e-9)),
+           "n_higher": int(np.sum(d > 1e-9)), "max_lower_dmin": float(max(0.0, -d.min())),
+           "max_higher_dmin": float(max(0.0, d.max()))}
+    print(f"skip vs no skip on {len(pts)} points: speed-up {min(ratios):.2f}-{max(ratios):.2f} "
+          f"(CPU, alternated x{reps}), {skipped:.1%} skipped, P lower at {out['n_lower']} points "
+          f"(max {out['max_lower_dmin']:.3g} Dmin), higher at {out['n_higher']}", file=sys.stderr)
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--points", type=float, default=1e6)
@@ -152,6 +183,10 @@ def main(argv=None):
     ap.add_argument("--single-points", type=float, default=1e5,
                     help="points for the single-core rate when --workers > 1")
     ap.add_argument("--no-voxel", action="store_true")
+    ap.add_argument("--skip-through", action="store_true",
+                    help="skip the ball-through-x search where provably useless (Opening option)")
+    ap.add_argument("--compare-skip", type=float, default=0,
+                    help="on this many points, time the path with and without the skip, alternated")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", default=None)
     a = ap.parse_args(argv)
@@ -168,11 +203,14 @@ def main(argv=None):
     regular_simplices(SolidDistance(C, R))
     out["triangulation_s"] = time.monotonic() - t
     t = time.monotonic()
-    op = Opening(C, R, progress_stream=sys.stderr, workers=a.workers)
+    op = Opening(C, R, progress_stream=sys.stderr, workers=a.workers, skip_through=a.skip_through)
     out["build_s"] = time.monotonic() - t
     out["n_vertex_balls"] = len(op.vertex_radii)
+    out["build_info"] = op.build_info
     print(f"opening structure: {len(op.vertex_radii)} vertex balls in {out['build_s']:.1f} s "
-          f"(of which the regular triangulation ~{out['triangulation_s']:.1f} s)", file=sys.stderr)
+          f"(of which the regular triangulation ~{out['triangulation_s']:.1f} s, the exploration "
+          f"{op.build_info['explore_s']:.1f} s for {op.build_info['n_explored']} of the vertices)",
+          file=sys.stderr)
     cmc = Box([0.1 * edge] * 3, [0.9 * edge] * 3)
     n = int(a.points)
     pts, tried, found = sample_void_points(op.solid, cmc, n, seed=a.seed)
@@ -183,6 +221,7 @@ def main(argv=None):
         op.workers = a.workers
         out.update(single_core_points=m, single_core_points_per_s=m / dt1)
     P, dt = timed_diameters(op, pts, f"P(x) {a.workers} thread(s)")
+    out["skipped_fraction"] = op.n_skipped / max(op.n_points, 1)
     if a.workers > 1:
         out["threads_equal_single_core"] = bool(np.array_equal(P1, P[:len(P1)]))
     rate = len(pts) / dt
@@ -195,6 +234,8 @@ def main(argv=None):
           + (f" ({a.workers} threads; single core {out['single_core_points_per_s']:.0f}/s)" if a.workers > 1 else "")
           + f"; build + 1e6 points {total_1e6:.1f} s ({how}; target 60 s); peak memory "
           f"{out['peak_memory_gib']:.2f} GiB (target 4)", file=sys.stderr)
+    if a.compare_skip:
+        out["skip_comparison"] = skip_comparison(op, pts[:int(a.compare_skip)], 2 * R.min())
     if not a.no_voxel:
         out["voxel"] = voxel_comparison(op, C, R, edge / 2, a.seed, out["build_s"] / len(pts))
     out["peak_memory_gib"] = peak_gib()

@@ -56,7 +56,8 @@ Skipping B: the same cap test over the 16 neighbours at the level ``1/(2 r)``, w
 best ball found without B (rho(x), A, the refinement from x), proves ``min H >= 1/(2 r)``
 where the caps cover the sphere (H over a subset is lower), so no ball through x beats r and
 B is not searched (:func:`caps_cover`; candidates within 1e-9 of the level count as
-uncovered, so rounding can only cancel a skip). Skipped: ~40 % of the benchmark's points.
+uncovered, so rounding can only cancel a skip). Skippable: ~40 % of the benchmark's points
+(33 % of Finney's), but only with ``Opening(..., skip_through=True)``: see there.
 
 ``P(x) = 2 max(rho(x), P_A/2, P_B/2)``. The neighbours used in B are the 16 spheres
 nearest to x by surface; every ball found in B is re-verified with the exact rho of the
@@ -84,6 +85,7 @@ directions (radius ratio 22), the analytic FCC hole sizes and a voxel method.
 import functools
 import itertools
 import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -871,14 +873,17 @@ class Opening:
         seeds alone miss some: 15 % of the vertices, 0.07 % of the points' P short by up to
         0.2 Dmin on the benchmark packing).
     skip_through : skip the search for the ball through x where it provably cannot beat
-        the best ball already found (:func:`caps_cover`; the results do not depend on it).
+        the best ball already found (:func:`caps_cover`). Off by default: the ball through
+        x also seeds the refinement, which still finds vertex balls missing from the vertex
+        set, so skipping changes P where those are (benchmark packing, 5x10^4 points: 1 point
+        lower by 0.21 Dmin, 9 higher, 40 % skipped) for a point speed-up of only ~1.05x.
     workers : threads (1 = single core): the k-d tree queries of the build use ``workers``
         threads (scipy), :meth:`diameters` runs ``workers`` chunks of points at once
         (numpy and scipy release the GIL in their loops). Results do not depend on it.
     """
 
     def __init__(self, centres, radii, cap=None, refine=True, progress_stream=None, workers=1,
-                 explore=True, skip_through=True):
+                 explore=True, skip_through=False):
         self.refine = refine
         self.skip_through = skip_through
         #: points whose search for a ball through x was skipped / all points, so far
@@ -889,15 +894,20 @@ class Opening:
         self.solid = SolidDistance(centres, radii, workers=self.workers)
         if len(self.solid.radii) < 5:
             raise ValueError("the opening needs at least 5 spheres (one Delaunay tetrahedron)")
+        t0 = time.monotonic()
         vc, vr = vertex_balls(self.solid, progress_stream=progress_stream)
         self._tri = None
         # Many seeds climb to the same vertex: keep one ball per centre (the containment
         # queries would otherwise saturate on copies).
         first = _unique_centres(vc, 1e-7 * self.solid.radii.min())
         vc, vr = vc[first], vr[first]
+        #: build timings (s) and the number of vertices the exploration added
+        self.build_info = {"seeds_s": time.monotonic() - t0, "explore_s": 0.0, "n_explored": 0}
         if explore:
+            t0 = time.monotonic()
             nc, nr = neighbour_vertices(self.solid, vc, vr, _radius_limit(self.solid))
             vc, vr = np.concatenate([vc, nc]), np.concatenate([vr, nr])
+            self.build_info.update(explore_s=time.monotonic() - t0, n_explored=len(nr))
         # the point loop parallelises over chunks instead of inside each query
         self.solid.workers = 1
         self.vertex_centres, self.vertex_radii = vc, vr
