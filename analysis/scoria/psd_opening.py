@@ -148,14 +148,14 @@ def tangent_balls(C, R, plane=False, both=False):
     dr = R[:, 1:] - R[:, :1]
     b = 0.5 * (np.einsum("mij,mij->mi", D, D) - R[:, 1:] ** 2 + R[:, :1] ** 2)
     if plane:
-        n = np.cross(D[:, 0], D[:, 1])
+        n = _cross(D[:, 0], D[:, 1])
         D = np.concatenate([D, n[:, None]], axis=1)
         b = np.concatenate([b, np.zeros((len(b), 1))], axis=1)
         dr = np.concatenate([dr, np.zeros((len(dr), 1))], axis=1)
     # Cramer's rule (rows d_i): x = sum_j b_j (d_k x d_l) / det -- far cheaper than
     # batched np.linalg.solve on millions of 3x3 systems.
-    cof = np.stack([np.cross(D[:, 1], D[:, 2]), np.cross(D[:, 2], D[:, 0]),
-                    np.cross(D[:, 0], D[:, 1])], axis=1)
+    cof = np.stack([_cross(D[:, 1], D[:, 2]), _cross(D[:, 2], D[:, 0]),
+                    _cross(D[:, 0], D[:, 1])], axis=1)
     det = np.einsum("mi,mi->m", D[:, 0], cof[:, 0])
     scale = np.einsum("mij,mij->m", D, D) ** 1.5 + 1e-300
     ok = np.abs(det) > 1e-10 * scale
@@ -409,8 +409,8 @@ def _hull_weights(nrm):
 
     The origin is in the convex hull of the 4 directions iff all weights are >= 0."""
     E = nrm[:, 1:] - nrm[:, :1]                               # columns e_1..e_3 of n_0 + E mu
-    cof = np.stack([np.cross(E[:, 1], E[:, 2]), np.cross(E[:, 2], E[:, 0]),
-                    np.cross(E[:, 0], E[:, 1])], axis=1)
+    cof = np.stack([_cross(E[:, 1], E[:, 2]), _cross(E[:, 2], E[:, 0]),
+                    _cross(E[:, 0], E[:, 1])], axis=1)
     det = np.einsum("mi,mi->m", E[:, 0], cof[:, 0])
     ok = np.abs(det) > 1e-12
     inv_det = np.where(ok, 1.0 / np.where(ok, det, 1.0), np.nan)
