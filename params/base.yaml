@@ -27,17 +27,19 @@ numerics:
   dt_safety: 0.4             # dt = dt_safety * PWaveTimeStep (rolling stiffness needs < 0.5)
   density_scaling: 1.0       # time-saving device: grain mass and weight x s (= kn / s); dt x sqrt(s)
   unload_steps: 0            # > 0: after a scaled deposit, halve s every this many steps down to 1, settle again
-  unload_frictionless_halvings: 100  # walls frictionless during the last this many halvings (100 = all); with
-                             # friction they hold the packing compressed as a cork (smoke s 300: floor 40 x weight)
+  unload_release_steps: 1000 # walls frictionless for this many steps after each halving (the elastic rebound);
+                             # with friction all along they hold the packing compressed like a cork (docs/specimen.md)
   # final settling at the real density (after the unloading; unscaled runs get it too), docs/specimen.md:
   final_dt_safety: 0.3       # dt = this * PWaveTimeStep: at the real density 0.6 PW grew unstable (quick GSD)
-  final_damping: 0.7         # local damping of the final settling only (the skeleton is already formed)
-  rattler_quench_every: 20   # steps; contactless grains keep only their downward velocity (0 = off)
-  # an unscaled run (s = 1) enters the final stage when its deposit has unbalanced force < this x
-  # and kinetic-energy ratio < that x the criterion's (the KE bound keeps the hand-over out of the
-  # pour, where collisions make the unbalanced force small while everything still moves)
+  final_damping: 0.2         # local damping of the final settling: the deposit's, so only dt and the quench change
+  rattler_quench_every: 20   # steps; contactless grains lose the upward part of their velocity (0 = off)
+  # an unscaled run (s = 1) enters the final stage when its deposit has, against the criterion's
+  # values: unbalanced force < handover_uf_factor x, kinetic-energy ratio < handover_ke_factor x
+  # (keeps it out of the pour) and the skeleton's (grains with >= 2 contacts) < handover_skeleton_
+  # ke_factor x: the skeleton is at rest and only caged rattlers still fly (the final stage's job)
   handover_uf_factor: 10.0
   handover_ke_factor: 100.0
+  handover_skeleton_ke_factor: 1.0
 
 specimen:
   box_side: 0.30             # m, square box (paper: 30 cm x 30 cm cube)

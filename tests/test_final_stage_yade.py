@@ -3,8 +3,9 @@
 A YADE probe builds grains over a floor: A resting on the floor (static, carries its weight),
 B in free flight moving up and sideways with spin, C falling freely, D released on the steep flank
 (80 degrees from the top) of a big fixed sphere, so that it slides and rolls off while its contact
-carries only a few % of its weight. With the rattler quench every step, B must lose its upward and
-horizontal velocity and its spin, C must keep falling exactly as free fall says, and A and D must
+carries only a few % of its weight. With the rattler quench every step, B must lose its upward
+velocity but keep its sideways velocity and spin (a grain hopping down the free surface keeps
+going), C must keep falling exactly as free fall says, and A and D must
 follow trajectories bit-for-bit identical to the same run without the quench (the quench never
 touches a supported grain, and never freezes a grain that slides off: the rule before this one
 quenched grains in contact carrying < half their weight, and held D on the flank). A grain E
@@ -117,11 +118,14 @@ def test_final_stage_settings_and_single_quench_engine(probe):
 
 
 @pytest.mark.yade
-def test_quench_stops_upward_and_sideways_flight_and_spin(probe):
+def test_quench_stops_upward_flight_but_keeps_sideways_motion_and_spin(probe):
     b, free = probe["with"]["B"], probe["without"]["B"]
-    assert b["vel"][0] == 0.0 and b["vel"][1] == 0.0 and b["vel"][2] <= 0.0
-    assert b["angVel"] == [0.0, 0.0, 0.0]
-    assert free["vel"][2] > 0.3 and free["angVel"][2] > 10       # unquenched it was still flying up
+    assert b["vel"][2] <= 0.0
+    assert free["vel"][2] > 0.3                                  # unquenched it was still flying up
+    # sideways velocity and spin are those of the unquenched flight (local damping acts on both)
+    assert b["vel"][:2] == pytest.approx(free["vel"][:2], rel=1e-9)
+    assert b["angVel"] == pytest.approx(free["angVel"], rel=1e-9)
+    assert abs(b["vel"][0]) > 0.05 and abs(b["angVel"][2]) > 10
 
 
 @pytest.mark.yade

@@ -55,8 +55,27 @@ CRITERION = ("unbalancedForce < {uf:g} and kineticEnergy / sum(m g Dmin) < {ke:g
 
 def criterion_text(eq):
     """The human-readable criterion of params['equilibrium']."""
-    return CRITERION.format(uf=eq["unbalanced_force_max"], ke=eq["kinetic_energy_ratio_max"],
+    text = CRITERION.format(uf=eq["unbalanced_force_max"], ke=eq["kinetic_energy_ratio_max"],
                             n=eq["consecutive_checks"], every=eq["check_every_steps"])
+    if eq.get("skeleton_kinetic_energy_ratio_max") is not None:
+        text += (f" and the same ratio < {eq['skeleton_kinetic_energy_ratio_max']:g} for the grains "
+                 f"with >= 2 contacts")
+    return text
+
+
+def skeleton_kinetic_energy():
+    """Kinetic energy (J, translation + rotation) of the grains with >= 2 real contacts (walls
+    count): the load-bearing skeleton, without the rattlers that fly in their cages."""
+    total = 0.0
+    for b in O.bodies:
+        if b is None or not b.dynamic or not isinstance(b.shape, Sphere):
+            continue
+        if sum(1 for i in b.intrs() if i.isReal) < 2:
+            continue
+        v, w, inertia = b.state.vel, b.state.angVel, b.state.inertia
+        total += 0.5 * b.state.mass * v.squaredNorm() + 0.5 * (
+            inertia[0] * w[0] ** 2 + inertia[1] * w[1] ** 2 + inertia[2] * w[2] ** 2)
+    return total
 
 
 def reference_energy(d_min, g=9.81):
@@ -148,6 +167,8 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
         ke = utils.kineticEnergy() / e_ref if e_ref > 0 else float("nan")
         ok = (math.isfinite(uf) and math.isfinite(ke) and uf < eq["unbalanced_force_max"]
               and ke < eq["kinetic_energy_ratio_max"])
+        if eq.get("skeleton_kinetic_energy_ratio_max") is not None and ok:
+            ok = skeleton_kinetic_energy() / e_ref < eq["skeleton_kinetic_energy_ratio_max"]
         state["consecutive"] = state["consecutive"] + 1 if ok else 0
         state["wall_time"] = time.time() - t_start
         worse = max(uf / eq["unbalanced_force_max"] if math.isfinite(uf) else 1e9,
@@ -161,6 +182,7 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
                     "unbalanced_force_max": eq["unbalanced_force_max"],
                     "kinetic_energy_ratio": float(ke),
                     "kinetic_energy_ratio_max": eq["kinetic_energy_ratio_max"],
+                    "skeleton_kinetic_energy_ratio_max": eq.get("skeleton_kinetic_energy_ratio_max"),
                     "consecutive_checks": eq["consecutive_checks"], "met": True}
         if O.iter >= eq["max_steps"] or O.time >= eq["max_simulated_time"]:
             raise NotSettled(f"[{label}] NOT settled within the hard limit ({O.iter} steps, "
@@ -207,23 +229,26 @@ RATTLER_QUENCH = "_scoria_rattler_quench"
 
 
 def _rattler_quench(grains, gravity):
-    """Free-flight quench of rattlers: a grain with no contact at all whose contact forces carry
-    (hence) none of its weight -- a caged fine in flight -- keeps only the downward part of its
-    velocity and loses its spin, so it simply falls onto the bottom of its cage. A grain that
-    touches anything is left alone: it may be sliding or rolling off a steep contact, and an
-    earlier rule that also quenched grains in contact carrying < half their weight froze such
-    grains (an unscaled smoke run then held unbalanced force 0.22 for 3e6 steps, exit 3). Why at
-    all: at the real density a caged fine bounces for ~100 ms of simulated time (restitution ~0.8
-    with local damping 0.2) while dt is ~4e-7 s, i.e. ~3e5 steps; a bounce only ends in flight,
-    where the next call (every rattler_quench_every steps) takes its upward velocity away."""
-    from yade import Vector3
+    """Rattler quench: a grain with no contact at all (a caged fine in flight) loses the upward
+    part of its velocity; its sideways velocity and spin are kept. So a bounce in a cage ends at
+    once (the grain falls back onto the floor of its cage, and a bounce only ends in flight,
+    where the next call takes the rebound away), while a grain hopping or rolling down the free
+    surface keeps going. A grain that touches anything is left alone: it may be sliding or rolling
+    off a steep contact. Two earlier rules biased the packing: quenching grains in contact that
+    carried < half their weight froze grains sliding off steep contacts (an unscaled smoke run
+    held unbalanced force 0.22 for 3e6 steps, exit 3), and zeroing the sideways velocity and spin
+    of contactless grains arrested the surface grains of unscaled runs early (coordination number
+    -2.3 % on smoke, docs/specimen.md). Why at all: at the real density a caged fine bounces for
+    ~100 ms of simulated time (restitution ~0.8 with local damping 0.2) while dt is ~4e-7 s, i.e.
+    ~3e5 steps."""
     gn = gravity.norm()
     down = gravity / gn
     for b in grains:
         if O.forces.f(b.id).squaredNorm() > 0.0 or any(i.isReal for i in b.intrs()):
             continue
-        b.state.vel = down * max(float(b.state.vel.dot(down)), 0.0)
-        b.state.angVel = Vector3(0.0, 0.0, 0.0)
+        v_down = float(b.state.vel.dot(down))
+        if v_down < 0.0:
+            b.state.vel = b.state.vel - down * v_down
 
 
 def set_wall_friction(mu_wall, mu_f):
@@ -295,15 +320,21 @@ def settle(params, state, ckpt, label="specimen"):
         if s <= 1.0:
             # Unscaled: the deposit is already at the real density, where caged fines bounce for
             # ~3e5 steps and their impacts keep the unbalanced force at 0.02-0.08 (the reason for
-            # the final stage). Hand over to the final stage once the skeleton carries the load
-            # to within handover_uf_factor x the criterion; the full criterion is met at the end,
-            # with the final-stage settings, as for the device. The kinetic-energy bound is what
-            # keeps the hand-over out of the pour: while grains rain onto the floor, impact
-            # forces dwarf the residual ones and the unbalanced force alone reads 0.004 (smoke,
-            # t = 0.02 s); the quick reference handed over at Ek ratio 5e-4 (< 100 x 1e-5).
+            # the final stage). Hand over to the final stage once the skeleton is at rest: its
+            # kinetic energy (grains with >= 2 contacts) below handover_skeleton_ke_factor x the
+            # criterion, with the unbalanced force (rattlers included) below handover_uf_factor x
+            # and the all-grain kinetic energy below handover_ke_factor x (no skeleton exists
+            # during the pour, and collisions make the unbalanced force small there). The full
+            # criterion is met at the end, with the final-stage settings, as for the device. An
+            # earlier rule (all-grain Ek < 100 x) handed the smoke reference over while grains
+            # still slid, and the damping 0.7 of the final stage then arrested them early:
+            # coordination number 2.456 against 2.514 for the same seeds run to the full
+            # criterion at damping 0.2 (docs/specimen.md).
             eq, nm = params["equilibrium"], params["numerics"]
             deposit_params = dict(params, equilibrium=dict(
                 eq, kinetic_energy_ratio_max=nm["handover_ke_factor"] * eq["kinetic_energy_ratio_max"],
+                skeleton_kinetic_energy_ratio_max=(nm["handover_skeleton_ke_factor"]
+                                                   * eq["kinetic_energy_ratio_max"]),
                 unbalanced_force_max=nm["handover_uf_factor"] * eq["unbalanced_force_max"]))
         state["deposit_equilibrium"] = run_to_equilibrium(
             deposit_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit")
@@ -315,18 +346,20 @@ def settle(params, state, ckpt, label="specimen"):
     if state["stage"] == "unload":
         print(f"[{label}] unloading from density x {state['s_now']:g} to the real density, "
               f"halving every {per_stage} steps", flush=True)
-        # Frictionless walls while unloading: with friction the walls hold the packing compressed
-        # like a cork in a bottle -- measured (smoke, s = 300, walls.mu 0.7): after unloading the
-        # floor still carried 40 x the real weight, the side walls' friction the difference, and
-        # the mean contact force was 33 x the unscaled one. Releasing the cork late (only the last
-        # halving frictionless) opened contacts: coordination -10 % (docs/specimen.md).
-        frictionless_last = int(params["numerics"]["unload_frictionless_halvings"])
+        # Frictionless walls for the first unload_release_steps of every halving: with friction
+        # all along, the walls hold the packing compressed like a cork in a bottle -- measured
+        # (smoke, s = 300, walls.mu 0.7): after unloading the floor still carried 68 x the real
+        # weight and the mean contact force was 71 x the unscaled one. Frictionless walls for a
+        # whole halving let the grains along them slide down and add contacts (smoke: +2.6 % at
+        # 5,000 steps, +5 % at 20,000 per halving), and releasing the cork only at the end opened
+        # contacts (-10 %): so the walls let go only while the packing rebounds elastically from
+        # each halving (a few column periods; the period in steps does not depend on s), and
+        # hold again afterwards (docs/specimen.md).
+        release = int(params["numerics"]["unload_release_steps"])
         t0 = t_progress = t_ckpt = time.time()
         rate = None
         while state["s_now"] > 1.0:
-            remaining = math.ceil(math.log2(state["s_now"]) - 1e-12)     # halvings left, this one included
-            set_wall_friction(0.0 if remaining <= frictionless_last else params["walls"]["mu"],
-                              params["material"]["mu_f"])
+            set_wall_friction(0.0 if release > 0 else params["walls"]["mu"], params["material"]["mu_f"])
             new = max(1.0, state["s_now"] / 2.0)
             rescale_grain_density(new / state["s_now"])
             state["s_now"] = new
@@ -334,6 +367,10 @@ def settle(params, state, ckpt, label="specimen"):
             done = 0
             while done < per_stage:
                 n = min(per_stage - done, 10 if rate is None else max(1, int(2 * rate)))
+                if done < release:
+                    n = min(n, release - done)          # end the release window exactly
+                elif done == release:
+                    set_wall_friction(params["walls"]["mu"], params["material"]["mu_f"])
                 t1 = time.time()
                 O.run(n, True)
                 done += n

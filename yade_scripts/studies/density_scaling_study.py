@@ -1,16 +1,20 @@
 #!/usr/bin/env python3
 """Study: does the time-saving device change porosity or coordination number?
 
-Device (profile smoke): deposit with density scaling x s (grain mass and weight x s, i.e. kn / s
-for the dynamics; dt x sqrt(s)) and dt = 0.6 PWaveTimeStep, then unload gradually to the real
-density (s halved every --unload-steps steps) and settle again. Reference: no scaling (s = 1) and
-dt = 0.4 PWaveTimeStep (base.yaml). Both on the smoke profile (6 cm cube, GSD truncated below
-6.3 mm, ~290 spheres), so that the unscaled runs finish in minutes; several seeds each.
+Device: deposit with density scaling x s (grain mass and weight x s, i.e. kn / s for the
+dynamics; dt x sqrt(s)) and dt = 0.6 PWaveTimeStep, then unload gradually to the real density (s
+halved every --unload-steps steps, walls frictionless for the first numerics.unload_release_steps
+of each halving) and settle again at the real density (the final stage). Reference: no scaling
+(s = 1), dt = 0.4 PWaveTimeStep (base.yaml), handed over to the same final stage once its skeleton
+is at rest. Default profile smoke (6 cm cube, GSD truncated below 6.3 mm, ~290 spheres), so that
+the unscaled runs finish in minutes; several seeds each.
 
 For each group: mean and sample standard deviation over seeds of the domain porosity, the core
-porosity (inset 2 Dmin, Monte Carlo) and the coordination number; the device passes for a
-quantity when |mean_device - mean_reference| <= 2 * sqrt(sd_dev^2/n + sd_ref^2/n) (the 95 %
-scatter of a difference of means) -- printed with the numbers. Also prints the particle-steps/s.
+porosity (inset 2 Dmin, Monte Carlo), the coordination number, the mean sphere-sphere normal
+contact force (N) and the wall loads over the grains' weight (floor, side walls); the device
+passes for a quantity when |mean_device - mean_reference| <= 2 * sqrt(sd_dev^2/n_dev +
+sd_ref^2/n_ref) (the 95 % scatter of a difference of means) -- printed with the numbers. Also
+prints the particle-steps/s and wall time.
 
 Run (one yade at a time; resumable: finished runs are reused):
     /usr/bin/python3 yade_scripts/studies/density_scaling_study.py [--seeds 1 2 3 4 5]
@@ -68,7 +72,9 @@ def stats(values):
 
 
 def compare(rows_dev, rows_ref):
-    """{quantity: means, sds, n, difference, 2 se of the difference, within_scatter}.
+    """{quantity: means, sds, n, difference, 2 se of the difference, within_scatter} for every
+    quantity that all rows have (porosities, coordination number, mean contact normal force,
+    wall loads / weight, overlap, cost).
 
     Each group's own number of seeds is used; a group with a single seed has no sd of its own,
     and then the other group's sd stands in for it (``sd_borrowed``: a stated assumption that the
@@ -78,6 +84,8 @@ def compare(rows_dev, rows_ref):
     for q in ("domain_porosity", "core_porosity", "coordination_number", "mean_contact_fn",
               "floor_load_over_weight", "side_walls_load_over_weight", "max_rel_overlap",
               "wall_time_s", "particle_steps_per_s"):
+        if not all(q in r for r in rows_dev + rows_ref):
+            continue                  # rows measured before the quantity existed
         md, sd_d = stats([r[q] for r in rows_dev])
         mr, sd_r = stats([r[q] for r in rows_ref])
         borrowed = None
