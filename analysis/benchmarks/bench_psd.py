@@ -22,7 +22,7 @@ with a k-d tree and against the rest of its batch). Then:
 Progress lines with ETA on stderr; the JSON result is written only at the end (atomically):
 Ctrl-C leaves no partial output. Run:
     .venv/bin/python analysis/benchmarks/bench_psd.py [--points N] [--spheres N] [--workers W]
-        [--skip-through] [--compare-skip N] [--no-voxel] [--json OUT.json]
+        [--vertex-method apollonius|seeds] [--compare-skip N] [--no-voxel] [--json OUT.json]
 """
 import argparse
 import json
@@ -183,8 +183,8 @@ def main(argv=None):
     ap.add_argument("--single-points", type=float, default=1e5,
                     help="points for the single-core rate when --workers > 1")
     ap.add_argument("--no-voxel", action="store_true")
-    ap.add_argument("--skip-through", action="store_true",
-                    help="skip the ball-through-x search where provably useless (Opening option)")
+    ap.add_argument("--vertex-method", default="apollonius", choices=["apollonius", "seeds"],
+                    help="Opening's vertex build (seeds = the previous tetrahedron seeds + walks)")
     ap.add_argument("--compare-skip", type=float, default=0,
                     help="on this many points, time the path with and without the skip, alternated")
     ap.add_argument("--seed", type=int, default=0)
@@ -203,13 +203,16 @@ def main(argv=None):
     regular_simplices(SolidDistance(C, R))
     out["triangulation_s"] = time.monotonic() - t
     t = time.monotonic()
-    op = Opening(C, R, progress_stream=sys.stderr, workers=a.workers, skip_through=a.skip_through)
+    op = Opening(C, R, progress_stream=sys.stderr, workers=a.workers, vertex_method=a.vertex_method)
     out["build_s"] = time.monotonic() - t
     out["n_vertex_balls"] = len(op.vertex_radii)
     out["build_info"] = op.build_info
+    info = op.build_info
+    how = (f"{info['n_apollonius']} Apollonius vertices enumerated" if "n_apollonius" in info else
+           f"seeds {info['seeds_s']:.1f} s, exploration {info['explore_s']:.1f} s for "
+           f"{info['n_explored']} of them")
     print(f"opening structure: {len(op.vertex_radii)} vertex balls in {out['build_s']:.1f} s "
-          f"(of which the regular triangulation ~{out['triangulation_s']:.1f} s, the exploration "
-          f"{op.build_info['explore_s']:.1f} s for {op.build_info['n_explored']} of the vertices)",
+          f"(of which the regular triangulation ~{out['triangulation_s']:.1f} s; {how})",
           file=sys.stderr)
     cmc = Box([0.1 * edge] * 3, [0.9 * edge] * 3)
     n = int(a.points)

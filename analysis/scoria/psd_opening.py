@@ -14,22 +14,25 @@ best ball is one of two kinds:
 
 A. x lies strictly inside it: then c is a local maximum of rho, i.e. a vertex of the
    additively weighted (Apollonius) Voronoi diagram, a ball tangent to 4 spheres. The
-   vertices are computed once for the whole packing, from one seed per tetrahedron of the
-   regular (power-weighted) triangulation of the spheres: the Apollonius 4-sphere tangency
-   problem of the tetrahedron (closed form: 3 linear equations by Cramer's rule and a
-   quadratic). Seeds that are not already local maxima climb: up to 4 ascent steps (best
-   ball tangent to 4 of the 6 spheres nearest to the current centre), then a walk along
-   the Apollonius edges (release the sphere whose barycentric weight is negative, grow
-   until a new sphere touches), because for polydisperse packings the Apollonius diagram
-   is dual to neither triangulation. Seeds that reach the same centre are stepped once; no
-   step is taken to a radius above the bounding-box diagonal of the centres (no local
-   maximum is bigger: it lies in the hull of its 4 centres). Each ball's radius is then
-   ``rho(c)`` recomputed exactly. The seeds miss some vertices (next to found ones in the
-   big pores), so the build then explores: from every vertex, both tangent balls of every 4
-   of its 6 nearest spheres; the empty local maxima among them are added and explored in
-   turn until none is new (:func:`neighbour_vertices`; +15 % vertices on the benchmark
-   packing). ``P_A(x)`` = largest vertex ball containing x (k-d trees
-   per radius class; classes with no ball reaching the points' bounding box are skipped).
+   vertices are computed once for the whole packing by enumerating the diagram
+   (:func:`apollonius_vertices`, the default): start from the empty tangent balls of the
+   tetrahedra of the regular (power-weighted) triangulation of the spheres (the Apollonius
+   4-sphere tangency problem, closed form: 3 linear equations by Cramer's rule and a
+   quadratic); two vertices joined by an edge of the diagram share 3 spheres, so from
+   every new vertex every 3 of its 4 spheres with each of its 12 nearest other spheres
+   gives two tangent balls, and the exactly empty ones not seen yet are the next front,
+   until none is new. The local maxima among the vertices are those whose centre lies in
+   the hull of their contact directions. No ball above the bounding-box diagonal of the
+   centres is kept (no local maximum is bigger: it lies in the hull of its 4 centres).
+   For polydisperse packings the Apollonius diagram is dual to neither triangulation, so
+   the tetrahedra alone miss vertices: on the 90k benchmark packing the enumeration finds
+   497,863 vertices, 165,269 local maxima, in 11 rounds. (The previous build,
+   ``vertex_method="seeds"``: one seed per tetrahedron climbed by ascent steps and a walk
+   along the Apollonius edges, then :func:`neighbour_vertices`; it missed local maxima
+   that a per-point refinement, tangent balls of 4 of the 6 spheres nearest to x and to
+   the ball through x, partly recovered: that refinement is off with the enumeration.)
+   ``P_A(x)`` = largest vertex ball containing x (k-d trees per radius class; classes
+   with no ball reaching the points' bounding box are skipped).
 
 B. x lies on its boundary. Invert space about x (``y = (c - x)/|c - x|^2``): balls through
    x become half-spaces, sphere i becomes the ball of centre ``b_i = d_i/p_i`` and radius
@@ -53,11 +56,11 @@ B. x lies on its boundary. Invert space about x (``y = (c - x)/|c - x|^2``): bal
    (the others are redone with more neighbours first).
 
 Skipping B: the same cap test over the 16 neighbours at the level ``1/(2 r)``, with r the
-best ball found without B (rho(x), A, the refinement from x), proves ``min H >= 1/(2 r)``
-where the caps cover the sphere (H over a subset is lower), so no ball through x beats r and
-B is not searched (:func:`caps_cover`; candidates within 1e-9 of the level count as
-uncovered, so rounding can only cancel a skip). Skippable: ~40 % of the benchmark's points
-(33 % of Finney's), but only with ``Opening(..., skip_through=True)``: see there.
+best ball found without B (rho(x), A), proves ``min H >= 1/(2 r)`` where the caps cover the
+sphere (H over a subset is lower), so no ball through x beats r and B is not searched
+(:func:`caps_cover`; candidates within 1e-9 of the level count as uncovered, so rounding can
+only cancel a skip). Skipped: ~40 % of the benchmark's points, 33 % of Finney's; the result
+is the same as without skipping (on by default with the enumeration).
 
 ``P(x) = 2 max(rho(x), P_A/2, P_B/2)``. The neighbours used in B are the 16 spheres
 nearest to x by surface; every ball found in B is re-verified with the exact rho of the
@@ -68,9 +71,10 @@ every P(x) reported is certified: a void ball of that diameter containing x exis
 ``CERT_TOL`` relative). P_B is the global maximum over balls through x (to ``GLOBAL_TOL``)
 whenever a ball found with some neighbour set certified void (not for the rare bisected
 ones) within ``N_CERT_ROUNDS`` re-polishes (the minimum of H over a subset of the spheres is <= the
-true one, and the certified ball attains it); P_A relies on the vertex set and the local
-refinement (from x, from the ball through x and the local search's ball; for skipped points
-from the balls along the 2 best coarse directions and the vertex ball's centre instead).
+true one, and the certified ball attains it); P_A relies on the enumeration reaching every
+vertex (a vertex whose neighbours' 4th sphere is not among the 12
+nearest would stop it; measured on 5x10^4 benchmark points: 24 points higher than the seeds +
+exploration + refinement build, by up to 0.52 Dmin, 1 lower by 0.025 Dmin).
 The tests check against brute force over fine grids of candidate centres
 (simple cubic lattice, random polydisperse packings), certified balls through x over 2,000
 directions (radius ratio 22), the analytic FCC hole sizes and a voxel method.
@@ -313,6 +317,135 @@ def vertex_balls(solid, simplices=None, progress_stream=None):
     if progress_stream is not None:
         prog.done()
     return cen, rho
+
+
+#: the 4 triples of a quadruple
+_TRIPLES = np.array(list(itertools.combinations(range(4), 3)))
+#: spheres nearest to a vertex that may replace one of its 4 (see apollonius_vertices)
+N_SWAP = 12
+#: vertices per vectorised step of the enumeration (bounds its temporaries, ~25 kB per vertex)
+BFS_CHUNK = 4000
+
+
+def _rows_key(a):
+    """One hashable-by-numpy key per row of the integer array a (n, m)."""
+    a = np.ascontiguousarray(a)
+    return a.view(np.dtype((np.void, a.dtype.itemsize * a.shape[1]))).reshape(-1)
+
+
+def _swap_step(solid, c, q, r_limit):
+    """Empty balls tangent to 3 of the 4 spheres q (m, 4) of each vertex (centres c (m, 3))
+    and to one of its N_SWAP nearest other spheres, empty over those nearest (the exact test
+    follows): centres (k, 3), radii (k,), sorted quadruples (k, 4)."""
+    m = len(c)
+    nb = solid.nearest(c, N_SWAP)                                        # (m, K)
+    K = nb.shape[1]
+    tri = np.repeat(q[:, _TRIPLES][:, :, None, :], K, axis=2)            # (m, 4, K, 3)
+    quad = np.concatenate([tri, np.broadcast_to(nb[:, None, :, None], (m, 4, K, 1))], axis=3)
+    other = ~np.any(q[:, None, None, :] == nb[:, None, :, None], axis=3)  # (m, 1->4, K)
+    other = np.broadcast_to(other, (m, 4, K))
+    quad = quad[other]                                                   # (k, 4)
+    owner = np.broadcast_to(np.arange(m)[:, None, None], (m, 4, K))[other]
+    c1, r1, c2, r2 = tangent_balls(solid.centres[quad], solid.radii[quad], both=True)
+    cc = np.concatenate([c1, c2])
+    rr = np.concatenate([r1, r2])
+    qq = np.concatenate([quad, quad])
+    own = np.concatenate([owner, owner])
+    ok = np.isfinite(rr) & (rr <= r_limit)
+    cc, rr, qq, own = cc[ok], rr[ok], qq[ok], own[ok]
+    nbo = nb[own]
+    diff = cc[:, None, :] - solid.centres[nbo]
+    dd = np.sqrt(np.einsum("mkd,mkd->mk", diff, diff)) - solid.radii[nbo]
+    ok = dd.min(axis=1) >= rr * (1 - 1e-9)
+    return cc[ok], rr[ok], np.sort(qq[ok], axis=1)
+
+
+def apollonius_vertices(solid, simplices=None, max_rounds=200, progress_stream=None):
+    """All vertices of the Apollonius (additively weighted Voronoi) diagram reachable from
+    the regular triangulation: empty balls tangent to 4 spheres, and which are local maxima
+    of rho.
+
+    Start: the empty tangent balls of the tetrahedra of ``simplices`` (default
+    :func:`regular_simplices`). Step: two vertices joined by an edge of the diagram share 3
+    spheres, so from every new vertex, every 3 of its 4 spheres with every one of its
+    N_SWAP nearest other spheres gives both tangent balls; the exactly empty ones not seen
+    yet are the next front. The diagram's vertex graph is connected, so this ends with all
+    of them whose neighbours' 4th sphere is among the N_SWAP nearest (measured on the 90k
+    benchmark packing: 11 rounds, 497,846 vertices; no point's P grows with the per-point
+    refinement on top, which found more than the tetrahedron seeds + walks on 45 of 10^5).
+    A vertex is a local maximum iff the origin is in the hull of its contact directions
+    (by Caratheodory, of some 4 of them: all 4-subsets of up to 8 contacts are tried for
+    balls touching more than 4 spheres, as in lattices).
+
+    Returns centres (m, 3), exact radii (m,) m, and the local-maximum mask (m,).
+    """
+    S = regular_simplices(solid) if simplices is None else np.asarray(simplices)
+    r_limit = _radius_limit(solid)
+    scale = 1e-7 * solid.radii.min()
+    q = np.sort(S, axis=1)
+    c1, r1, c2, r2 = tangent_balls(solid.centres[q], solid.radii[q], both=True)
+    C, R, Q = np.concatenate([c1, c2]), np.concatenate([r1, r2]), np.concatenate([q, q])
+    ok = np.isfinite(R) & (R <= r_limit) & _may_be_below(solid, C, r_limit)
+    C, R, Q = C[ok], R[ok], Q[ok]
+    seen = np.zeros(0, dtype=_rows_key(np.zeros((1, 3), np.int64)).dtype)
+    out_c, out_r, out_q = [], [], []
+    # the total is not known in advance: the line counts the vertices stepped from out of
+    # those found so far (its ETA is that of the known work)
+    prog = Progress(len(C), "psd: Apollonius vertices", unit="vertices", stream=progress_stream)
+    for _ in range(max_rounds):
+        if not len(C):
+            break
+        exact = solid.rho(C)
+        ok = exact >= R * (1 - 1e-9)
+        C, R, Q = C[ok], exact[ok], Q[ok]
+        key = _rows_key(np.round(C / scale).astype(np.int64))
+        key, first = np.unique(key, return_index=True)
+        fresh = ~np.isin(key, seen)
+        first = first[fresh]
+        C, R, Q = C[first], R[first], Q[first]
+        seen = np.union1d(seen, key[fresh])
+        if not len(C):
+            break
+        out_c.append(C)
+        out_r.append(R)
+        out_q.append(Q)
+        prog.total = float(len(seen))
+        parts = _map_chunks(lambda sl: _swap_step(solid, C[sl], Q[sl], r_limit),
+                            len(C), BFS_CHUNK, solid)
+        prog.update(len(C))
+        C = np.concatenate([p[0] for p in parts])
+        R = np.concatenate([p[1] for p in parts])
+        Q = np.concatenate([p[2] for p in parts])
+        key = _rows_key(np.round(C / scale).astype(np.int64))
+        keep = ~np.isin(key, seen)
+        C, R, Q = C[keep], R[keep], Q[keep]
+    if progress_stream is not None:
+        prog.done()
+    if not out_c:
+        return np.zeros((0, 3)), np.zeros(0), np.zeros(0, bool)
+    C, R, Q = np.concatenate(out_c), np.concatenate(out_r), np.concatenate(out_q)
+    return C, R, _local_max_any(solid, C, R, Q)
+
+
+def _local_max_any(solid, C, R, Q):
+    """Local-maximum test of tangent balls (centres C, radii R, one quadruple Q each) that
+    also handles balls touching more than 4 spheres (all 4-subsets of up to 8 contacts)."""
+    mx = _is_local_max(solid, C, Q)
+    nb = solid.nearest(C, 8)
+    diff = C[:, None, :] - solid.centres[nb]
+    dd = np.sqrt(np.einsum("mkd,mkd->mk", diff, diff)) - solid.radii[nb]
+    contact = dd <= R[:, None] * (1 + 1e-9) + 1e-12 * solid.radii.min()
+    multi = np.nonzero(~mx & (contact.sum(axis=1) > 4))[0]
+    for sub in itertools.combinations(range(8), 4):
+        if not multi.size:
+            break
+        sub = list(sub)
+        usable = contact[multi][:, sub].all(axis=1)
+        i = multi[usable]
+        hit = _is_local_max(solid, C[i], nb[i][:, sub])
+        mx[i[hit]] = True
+        multi = np.setdiff1d(multi, i[hit])
+    return mx
 
 
 def _unique_centres(cen, scale):
@@ -867,25 +1000,31 @@ class Opening:
     centres : (N, 3) m, radii : (N,) m: ALL spheres (those outside the cmc included).
     cap : float, m, optional: radius used for a ball that is unbounded (point outside the
         packing's hull); default the packing's bounding-box diagonal.
-    refine : also ascend from each point's best ball through it to the nearest local
-        maximum of rho (finds vertices no tetrahedron seed reached; costs ~2x).
-    explore : add the local maxima next to the known ones (:func:`neighbour_vertices`; the
-        seeds alone miss some: 15 % of the vertices, 0.07 % of the points' P short by up to
-        0.2 Dmin on the benchmark packing).
+    refine : also try, per point, the balls tangent to 4 of the 6 spheres nearest to x and
+        to its ball through x (recovers vertices a build missed; default: only with
+        ``vertex_method="seeds"``, which needs it).
+    explore : with ``vertex_method="seeds"``: add the local maxima next to the known ones
+        (:func:`neighbour_vertices`).
     skip_through : skip the search for the ball through x where it provably cannot beat
-        the best ball already found (:func:`caps_cover`). Off by default: the ball through
-        x also seeds the refinement, which still finds vertex balls missing from the vertex
-        set, so skipping changes P where those are (benchmark packing, 5x10^4 points: 1 point
-        lower by 0.21 Dmin, 9 higher, 40 % skipped) for a point speed-up of only ~1.05x.
+        the best ball already found (:func:`caps_cover`). Default: on without ``refine``
+        (then the results do not depend on it); with ``refine`` the ball through x also
+        seeds the refinement, so skipping would change P (seeds build, 5x10^4 benchmark
+        points: 1 point lower by 0.21 Dmin, 9 higher, for ~1.05x).
+    vertex_method : "apollonius" (default, :func:`apollonius_vertices`) or "seeds" (the
+        previous build, :func:`vertex_balls`).
     workers : threads (1 = single core): the k-d tree queries of the build use ``workers``
         threads (scipy), :meth:`diameters` runs ``workers`` chunks of points at once
         (numpy and scipy release the GIL in their loops). Results do not depend on it.
     """
 
-    def __init__(self, centres, radii, cap=None, refine=True, progress_stream=None, workers=1,
-                 explore=True, skip_through=False):
-        self.refine = refine
-        self.skip_through = skip_through
+    def __init__(self, centres, radii, cap=None, refine=None, progress_stream=None, workers=1,
+                 explore=True, skip_through=None, vertex_method="apollonius"):
+        if vertex_method not in ("apollonius", "seeds"):
+            raise ValueError(f"vertex_method must be 'apollonius' or 'seeds', not {vertex_method!r}")
+        seeds = vertex_method == "seeds"
+        self.vertex_method = vertex_method
+        self.refine = seeds if refine is None else bool(refine)
+        self.skip_through = (not self.refine) if skip_through is None else bool(skip_through)
         #: points whose search for a ball through x was skipped / all points, so far
         self.n_skipped = 0
         self.n_points = 0
@@ -894,20 +1033,26 @@ class Opening:
         self.solid = SolidDistance(centres, radii, workers=self.workers)
         if len(self.solid.radii) < 5:
             raise ValueError("the opening needs at least 5 spheres (one Delaunay tetrahedron)")
-        t0 = time.monotonic()
-        vc, vr = vertex_balls(self.solid, progress_stream=progress_stream)
         self._tri = None
-        # Many seeds climb to the same vertex: keep one ball per centre (the containment
-        # queries would otherwise saturate on copies).
-        first = _unique_centres(vc, 1e-7 * self.solid.radii.min())
-        vc, vr = vc[first], vr[first]
-        #: build timings (s) and the number of vertices the exploration added
-        self.build_info = {"seeds_s": time.monotonic() - t0, "explore_s": 0.0, "n_explored": 0}
-        if explore:
-            t0 = time.monotonic()
-            nc, nr = neighbour_vertices(self.solid, vc, vr, _radius_limit(self.solid))
-            vc, vr = np.concatenate([vc, nc]), np.concatenate([vr, nr])
-            self.build_info.update(explore_s=time.monotonic() - t0, n_explored=len(nr))
+        t0 = time.monotonic()
+        #: build timings (s) and counts
+        self.build_info = {"vertex_method": vertex_method}
+        if not seeds:
+            ac, ar, amax = apollonius_vertices(self.solid, progress_stream=progress_stream)
+            vc, vr = ac[amax], ar[amax]
+            self.build_info.update(enumeration_s=time.monotonic() - t0, n_apollonius=len(ar))
+        else:
+            vc, vr = vertex_balls(self.solid, progress_stream=progress_stream)
+            # Many seeds climb to the same vertex: keep one ball per centre (the containment
+            # queries would otherwise saturate on copies).
+            first = _unique_centres(vc, 1e-7 * self.solid.radii.min())
+            vc, vr = vc[first], vr[first]
+            self.build_info.update(seeds_s=time.monotonic() - t0, explore_s=0.0, n_explored=0)
+            if explore:
+                t0 = time.monotonic()
+                nc, nr = neighbour_vertices(self.solid, vc, vr, _radius_limit(self.solid))
+                vc, vr = np.concatenate([vc, nc]), np.concatenate([vr, nr])
+                self.build_info.update(explore_s=time.monotonic() - t0, n_explored=len(nr))
         # the point loop parallelises over chunks instead of inside each query
         self.solid.workers = 1
         self.vertex_centres, self.vertex_radii = vc, vr
