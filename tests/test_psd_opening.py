@@ -345,9 +345,8 @@ def test_skipping_the_ball_through_x_changes_nothing(seed):
     """The fast path (skip the search for the ball through x where the caps of the
     neighbours prove it cannot beat the best ball found) gives the same P as the full
     search on a ratio-22 packing, and does skip (else this test would test nothing). With
-    the bound weakened by 3 % (level x 0.97) 159 of the 1,500 points change, by up to
-    0.28 Dmin. (On the 90k benchmark packing 1 of 5x10^4 points does differ, through the
-    refinement's seeds, not the bound: see Opening's skip_through.)"""
+    the bound weakened by 3 % (level x 0.97) 114 of the 1,500 points change, by up to
+    0.28 Dmin (159 with the seeds build)."""
     c, r = power_law_rsa(1500, 75.0, 0.425, 9.5, seed)
     op = Opening(c, r, skip_through=True)
     lo, hi = c.min(axis=0) + 0.25 * np.ptp(c, axis=0), c.max(axis=0) - 0.25 * np.ptp(c, axis=0)

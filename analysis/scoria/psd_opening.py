@@ -1060,6 +1060,15 @@ class Opening:
         ext = self.solid.centres.max(axis=0) - self.solid.centres.min(axis=0)
         self.cap = float(np.linalg.norm(ext) + 2 * self.solid.r_max) if cap is None else float(cap)
 
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        del state["_count_lock"]                      # locks do not pickle
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._count_lock = threading.Lock()
+
     @property
     def tri(self):
         """Delaunay triangulation of the sphere centres (scipy), built on first use (the
