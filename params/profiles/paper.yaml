@@ -12,6 +12,10 @@ specimen:
 numerics:
   density_scaling: 80.0
   unload_steps: 5000         # then unload to the real density (see smoke.yaml)
+  # frictionless walls while the packing rebounds from each halving: the rebound lasts a few periods
+  # of the grain column, 4 H / (d sqrt(kn / m)) ~ 1,650 steps here by the estimate in docs/specimen.md
+  # (smoke ~180, quick ~660; base.yaml's 1000 covers those); not validated by a paper-size run
+  unload_release_steps: 2500
   dt_safety: 0.6             # as validated with the device in the study
 run:
   checkpoint_interval_s: 600.0

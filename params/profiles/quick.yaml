@@ -12,8 +12,8 @@ specimen:
 numerics:
   density_scaling: 200.0
   # then unload to the real density and settle there with the final-stage settings of base.yaml
-  # (dt 0.3 PW, damping 0.7, rattler quench): without those the real-density settling did not
-  # converge here (kinetic energy held by ~60 bouncing caged fines, dt 0.6 PW unstable).
+  # (dt 0.3 PW, rattler quench): without those the real-density settling did not converge here
+  # (kinetic energy held by ~60 bouncing caged fines, dt 0.6 PW unstable).
   unload_steps: 5000
   dt_safety: 0.6             # deposit and unloading, as validated with the device in the study
 equilibrium:

@@ -2,10 +2,12 @@
 # Reduction: a 6 cm cube (3.1 Dmax) instead of 30 cm and the GSD truncated below 6.3 mm (the fines are
 # removed and the rest renormalised: meta.yaml gsd_target is that truncated curve).
 # Time-saving device (docs/specimen.md): deposit with density scaling x 300 and dt = 0.6 PWaveTimeStep,
-# then unload gradually to the real density (s halved every 5000 steps, dt following) and settle again.
-# yade_scripts/studies/density_scaling_study.py on this profile (5 seeds): porosity and coordination
-# number within the seed scatter of unscaled runs (s = 1, dt = 0.4 PWaveTimeStep). Scaling WITHOUT the
-# unloading (unload_steps: 0) raises the coordination number by ~6 % (beyond the scatter): do not.
+# then unload gradually to the real density (s halved every 5000 steps, dt following, walls frictionless
+# for the first 1000 steps of each halving) and settle again at the real density (base.yaml final stage).
+# yade_scripts/studies/density_scaling_study.py on this profile (5 seeds): porosity, coordination
+# number, mean contact force and wall loads within the seed scatter of unscaled runs (s = 1, dt = 0.4
+# PWaveTimeStep). Scaling WITHOUT the unloading (unload_steps: 0) raises the coordination number by ~6 %
+# (beyond the scatter), and unloading against friction walls leaves the floor at ~70 x the weight.
 profile: smoke
 specimen:
   box_side: 0.06
