@@ -96,7 +96,21 @@ e_force = list(O.forces.f(E))
 e_real = sum(1 for i in O.bodies[E].intrs() if i.isReal)
 EQ._rattler_quench([O.bodies[E]], Vector3(0, 0, -9.81))
 e_after = st(E)
+# skeleton kinetic energy (the unscaled hand-over): G sits in the groove of two fixed grains (2
+# contacts) and moves; every other dynamic grain has at most 1 contact (E: 1, A: floor only).
+for xg in (-0.05 - 0.99 * r, -0.05 + 0.99 * r):
+    O.bodies.append(utils.sphere((xg, 0.1, 0.1), r, fixed=True, material=mat))
+G = O.bodies.append(utils.sphere((-0.05, 0.1, 0.1 + 0.99 * r * 3 ** 0.5), r, material=mat))
+O.run(1, True)
+contacts_per_grain = {k: sum(1 for i in O.bodies[k].intrs() if i.isReal) for k in (A, E, G)}
+O.bodies[G].state.vel = Vector3(0.0, 0.3, 0.0)
+O.bodies[G].state.angVel = Vector3(0.0, 0.0, 5.0)
+gs = O.bodies[G].state
+g_energy = 0.5 * gs.mass * 0.09 + 0.5 * gs.inertia[2] * 25.0
+skeleton_energy = EQ.skeleton_kinetic_energy()
 print("PROBE_JSON " + json.dumps({"with": with_q, "without": without_q, "n_quench": n_quench,
+      "contacts_per_grain": list(contacts_per_grain.values()), "g_energy": g_energy,
+      "skeleton_energy": skeleton_energy, "all_energy": utils.kineticEnergy(),
       "unload_tan": unload_tan, "unload_shear": unload_shear, "final_tan": final_tan,
       "E_before": e_before, "E_after": e_after, "E_force": e_force, "E_real": e_real,
       "damping": damping, "dt": dt, "pwave": utils.PWaveTimeStep(), "text": text, "steps": steps,
@@ -169,3 +183,10 @@ def test_quench_leaves_a_grain_in_contact_alone_even_moving_up(probe):
 def test_walls_frictionless_while_unloading_and_restored_for_the_final_stage(probe):
     assert probe["unload_tan"] == 0.0 and probe["unload_shear"] == [0.0, 0.0, 0.0]
     assert probe["final_tan"] == pytest.approx(__import__("math").tan(0.61), rel=1e-12)
+
+
+@pytest.mark.yade
+def test_skeleton_kinetic_energy_counts_only_grains_with_two_contacts(probe):
+    assert probe["contacts_per_grain"] == [1, 1, 2]                # A, E, G
+    assert probe["skeleton_energy"] == pytest.approx(probe["g_energy"], rel=1e-9)
+    assert probe["all_energy"] > 1.5 * probe["skeleton_energy"]    # the others move too
