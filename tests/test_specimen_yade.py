@@ -98,7 +98,7 @@ def test_smoke_specimen(smoke_specimen, sample):
     assert floor and all(row[7] == pytest.approx(-1.0) for row in floor)
     # the floor carries the grains' real weight: not less (wall friction takes some, as in an
     # unscaled deposit: 0.96-1.03) and not a locked-in multiple of it (the density-scaled deposit
-    # unloaded against friction walls left the floor at 40 x the weight; docs/specimen.md)
+    # unloaded against friction walls left the floor at ~70 x the weight; docs/specimen.md)
     assert 0.85 <= packing.wall_loads(run)["floor"] <= 1.1
     # the VTU opens: one point per sphere with its radius
     root = ET.parse(os.path.join(folder, "specimen.vtu")).getroot()
