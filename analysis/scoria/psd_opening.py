@@ -389,9 +389,15 @@ def apollonius_vertices(solid, simplices=None, max_rounds=200, progress_stream=N
     C, R, Q = C[ok], R[ok], Q[ok]
     seen = np.zeros(0, dtype=_rows_key(np.zeros((1, 3), np.int64)).dtype)
     out_c, out_r, out_q = [], [], []
-    # the total is not known in advance: the line counts the vertices stepped from out of
-    # those found so far (its ETA is that of the known work)
+    # The total is not known in advance: the line counts the vertices stepped from, out of
+    # an estimate updated every round (found so far + 1.4 x the current front).
     prog = Progress(len(C), "psd: Apollonius vertices", unit="vertices", stream=progress_stream)
+
+    def step(sl):
+        out = _swap_step(solid, C[sl], Q[sl], r_limit)
+        prog.update(sl.stop - sl.start)
+        return out
+
     for _ in range(max_rounds):
         if not len(C):
             break
@@ -409,10 +415,8 @@ def apollonius_vertices(solid, simplices=None, max_rounds=200, progress_stream=N
         out_c.append(C)
         out_r.append(R)
         out_q.append(Q)
-        prog.total = float(len(seen))
-        parts = _map_chunks(lambda sl: _swap_step(solid, C[sl], Q[sl], r_limit),
-                            len(C), BFS_CHUNK, solid)
-        prog.update(len(C))
+        prog.total = float(len(seen)) + 1.4 * len(C)
+        parts = _map_chunks(step, len(C), BFS_CHUNK, solid)
         C = np.concatenate([p[0] for p in parts])
         R = np.concatenate([p[1] for p in parts])
         Q = np.concatenate([p[2] for p in parts])
