@@ -9,7 +9,8 @@ going), C must keep falling exactly as free fall says, and A and D must
 follow trajectories bit-for-bit identical to the same run without the quench (the quench never
 touches a supported grain, and never freezes a grain that slides off: the rule before this one
 quenched grains in contact carrying < half their weight, and held D on the flank). A grain E
-pushed sideways by a contact while moving up and spinning is left alone too. Also: dt and
+pushed sideways by a contact while moving up and spinning keeps its velocity and loses only its twist about that
+contact's normal (twisting resistance is off, and a twist moves nothing). Also: dt and
 damping are the final-stage ones, and entering the stage twice (a resumed run) leaves one quench
 engine.
 """
@@ -170,13 +171,16 @@ def test_quench_never_freezes_a_grain_sliding_off_a_steep_contact(probe):
 
 
 @pytest.mark.yade
-def test_quench_leaves_a_grain_in_contact_alone_even_moving_up(probe):
+def test_quench_keeps_the_velocity_of_a_grain_in_contact_and_removes_only_its_twist(probe):
     before, after = probe["E_before"], probe["E_after"]
-    assert probe["E_real"] >= 1 and abs(probe["E_force"][0]) > 0   # a real sideways contact
+    assert probe["E_real"] == 1 and abs(probe["E_force"][0]) > 0   # one real sideways contact (x)
     m = 1780.0 * 4.0 / 3.0 * 3.141592653589793 * 0.004 ** 3
     assert probe["E_force"][2] < 0.5 * m * 9.81                    # carrying < half its weight
     assert before["vel"][2] > 0.2                                   # it was moving up
-    assert after == before
+    assert after["vel"] == before["vel"] and after["pos"] == before["pos"]
+    # the spin about the contact normal (x) is gone, the rolling components stay
+    assert abs(after["angVel"][0]) < 1e-3 * abs(before["angVel"][0])
+    assert after["angVel"][1:] == pytest.approx(before["angVel"][1:], rel=1e-3, abs=1e-6)
 
 
 @pytest.mark.yade

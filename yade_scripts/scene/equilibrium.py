@@ -233,9 +233,11 @@ def _rattler_quench(grains, gravity):
     part of its velocity; its sideways velocity and spin are kept. So a bounce in a cage ends at
     once (the grain falls back onto the floor of its cage, and a bounce only ends in flight,
     where the next call takes the rebound away), while a grain hopping or rolling down the free
-    surface keeps going. A grain that touches anything is left alone: it may be sliding or rolling
-    off a steep contact. Two earlier rules biased the packing: quenching grains in contact that
-    carried < half their weight froze grains sliding off steep contacts (an unscaled smoke run
+    surface keeps going. A grain that touches anything keeps its velocity: it may be sliding or
+    rolling off a steep contact; a grain with a single contact only loses its twist about that
+    contact's normal (it moves nothing, and with twisting resistance off it would never stop).
+    Two earlier rules biased the packing: quenching grains in contact that carried < half their
+    weight froze grains sliding off steep contacts (an unscaled smoke run
     held unbalanced force 0.22 for 3e6 steps, exit 3), and zeroing the sideways velocity and spin
     of contactless grains arrested the surface grains of unscaled runs early (coordination number
     -2.3 % on smoke, docs/specimen.md). Why at all: at the real density a caged fine bounces for
@@ -244,20 +246,37 @@ def _rattler_quench(grains, gravity):
     gn = gravity.norm()
     down = gravity / gn
     for b in grains:
-        if O.forces.f(b.id).squaredNorm() > 0.0 or any(i.isReal for i in b.intrs()):
+        real = [i for i in b.intrs() if i.isReal]
+        if len(real) == 1:
+            # Twist on a single contact: twisting resistance is off, so a grain spinning about its
+            # only contact's normal (e.g. on the floor) never stops, yet the spin moves nothing
+            # (the contact point stays). Measured: grains spinning at 13-14 rad/s on the floor
+            # kept a smoke run without rolling resistance from ever meeting the criterion.
+            n = real[0].geom.normal
+            b.state.angVel = b.state.angVel - n * float(b.state.angVel.dot(n))
+        if real or O.forces.f(b.id).squaredNorm() > 0.0:
             continue
         v_down = float(b.state.vel.dot(down))
         if v_down < 0.0:
             b.state.vel = b.state.vel - down * v_down
 
 
-def set_wall_friction(mu_wall, mu_f):
+def set_wall_friction(mu_wall, mu_f, keep=()):
     """Friction coefficient of every non-sphere body (walls, floor) to ``mu_wall``: on their
     materials (new contacts) and on their existing contacts, whose friction is
     tan(min(atan mu_wall, atan mu_f)) as YADE's Ip2 makes it; a frictionless wall contact also
-    loses its stored shear force. Idempotent."""
+    loses its stored shear force. Bodies whose ids are in ``keep`` are left as they are (they
+    must not share a material with the others). Idempotent."""
     from yade import Vector3
-    walls = {b.id for b in O.bodies if b is not None and not isinstance(b.shape, Sphere)}
+    walls = {b.id for b in O.bodies if b is not None and not isinstance(b.shape, Sphere)
+             and b.id not in keep}
+    for k in keep:                  # a kept body gets its own copy of a shared wall material
+        if any(O.bodies[i].material.id == O.bodies[k].material.id for i in walls):
+            mat = O.bodies[k].material
+            clone = type(mat)(**{a: getattr(mat, a) for a in (
+                "young", "poisson", "density", "frictionAngle", "isCohesive", "momentRotationLaw",
+                "etaRoll", "etaTwist", "alphaKr", "alphaKtw")})
+            O.bodies[k].material = O.materials[O.materials.append(clone)]
     fa = math.atan(mu_wall)
     for mid in {O.bodies[i].material.id for i in walls}:
         O.materials[mid].frictionAngle = fa
@@ -354,12 +373,17 @@ def settle(params, state, ckpt, label="specimen"):
         # 5,000 steps, +5 % at 20,000 per halving), and releasing the cork only at the end opened
         # contacts (-10 %): so the walls let go only while the packing rebounds elastically from
         # each halving (a few column periods; the period in steps does not depend on s), and
-        # hold again afterwards (docs/specimen.md).
+        # hold again afterwards (docs/specimen.md). Only the side walls let go by default
+        # (unload_release_floor): with a frictionless floor too, a smoke run without rolling
+        # resistance kept creeping after the release and never met the criterion in 5e5 steps.
         release = int(params["numerics"]["unload_release_steps"])
+        floor = () if params["numerics"].get("unload_release_floor", True) else \
+            tuple(int(k) for k, v in state.get("walls", {}).items() if v == "floor")
         t0 = t_progress = t_ckpt = time.time()
         rate = None
         while state["s_now"] > 1.0:
-            set_wall_friction(0.0 if release > 0 else params["walls"]["mu"], params["material"]["mu_f"])
+            set_wall_friction(0.0 if release > 0 else params["walls"]["mu"], params["material"]["mu_f"],
+                              keep=floor)
             new = max(1.0, state["s_now"] / 2.0)
             rescale_grain_density(new / state["s_now"])
             state["s_now"] = new
