@@ -291,7 +291,7 @@ def set_wall_friction(mu_wall, mu_f, keep=()):
 def enter_final_stage(params):
     """Settings of the final settling at the real density (params ``numerics``): O.dt =
     final_dt_safety * PWaveTimeStep, NewtonIntegrator damping = final_damping, and every
-    rattler_quench_every steps (0 = never) the free-flight quench of rattlers. Idempotent, so a
+    rattler_quench_every steps (0 = never) the rattler quench (``_rattler_quench``). Idempotent, so a
     resumed run re-applies it. Returns a one-line description for the log and meta.yaml."""
     import __main__
     from yade.wrapper import NewtonIntegrator, PyRunner
@@ -310,7 +310,8 @@ def enter_final_stage(params):
     if every > 0:
         engines.append(PyRunner(command=RATTLER_QUENCH + "()", iterPeriod=every, label=RATTLER_QUENCH))
     O.engines = engines
-    quench = (f"free-flight quench of unsupported grains every {every} steps" if every > 0
+    quench = (f"rattler quench (contactless grains: upward velocity; single contact: twist) "
+              f"every {every} steps" if every > 0
               else "no rattler quench")
     return (f"dt = {nm['final_dt_safety']:g} PWaveTimeStep ({O.dt:.3g} s), local damping "
             f"{nm['final_damping']:g}, {quench}")
@@ -321,10 +322,11 @@ def settle(params, state, ckpt, label="specimen"):
     gradually to the real density (s halved every unload_steps steps, dt following sqrt(s)), then
     settle again at the real density with the final-stage settings (``enter_final_stage``), so
     that contacts and overlaps are those of the real grains. An unscaled run (s = 1) gets the same
-    final stage, entered once its deposit's unbalanced force and kinetic-energy ratio are below
-    numerics.handover_uf_factor and handover_ke_factor x the criterion's (its caged fines are what
-    the final stage is for), so that device and
-    reference end on the same criterion with the same settings. s > 1 with
+    final stage, entered once its deposit's skeleton (grains with >= 2 contacts) is at rest
+    (numerics.handover_*: skeleton and all-grain kinetic energy, unbalanced force, against the
+    criterion's; its caged fines are what the final stage is for), so that device and reference
+    end on the same criterion with the same settings. While unloading, the side walls are
+    frictionless for the first numerics.unload_release_steps of each halving. s > 1 with
     unload_steps = 0 stops after the deposit (measured biased: +6 % coordination, docs/specimen.md).
 
     ``state`` (checkpointed) carries the stage: deposit -> unload -> final -> done, so a resumed
@@ -345,10 +347,11 @@ def settle(params, state, ckpt, label="specimen"):
             # and the all-grain kinetic energy below handover_ke_factor x (no skeleton exists
             # during the pour, and collisions make the unbalanced force small there). The full
             # criterion is met at the end, with the final-stage settings, as for the device. An
-            # earlier rule (all-grain Ek < 100 x) handed the smoke reference over while grains
-            # still slid, and the damping 0.7 of the final stage then arrested them early:
-            # coordination number 2.456 against 2.514 for the same seeds run to the full
-            # criterion at damping 0.2 (docs/specimen.md).
+            # earlier rule (all-grain Ek < 100 x alone) handed the smoke reference over while
+            # grains still moved, and the quench of that time (it zeroed the sideways velocity of
+            # contactless grains) arrested the ones hopping down the surface: coordination
+            # number 2.447-2.456 against 2.514 for the same seeds run to the full criterion at
+            # damping 0.2 (docs/specimen.md).
             eq, nm = params["equilibrium"], params["numerics"]
             deposit_params = dict(params, equilibrium=dict(
                 eq, kinetic_energy_ratio_max=nm["handover_ke_factor"] * eq["kinetic_energy_ratio_max"],
