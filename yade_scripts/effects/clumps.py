@@ -84,6 +84,7 @@ def replace_grains(O, grain_ids, sphericity, seed=0):
     by ``seed`` and the grain count); returns the clump ids (the grains' ids from now on)."""
     import random
     from yade import utils                  # only inside YADE
+    from scene.builder import copy_material
     if sphericity >= 1.0:
         return None
     d = dyad_distance(sphericity)
@@ -98,7 +99,7 @@ def replace_grains(O, grain_ids, sphericity, seed=0):
         s = math.sqrt(1.0 - z * z)
         half = 0.5 * d * r
         axis = (s * math.cos(phi) * half, s * math.sin(phi) * half, z * half)
-        member_mat = mat.__class__(**{k: v for k, v in mat.dict().items() if k not in ("id", "label")})
+        member_mat = copy_material(mat)
         member_mat.young = mat.young * R / r
         mid = O.materials.append(member_mat)
         O.bodies.erase(gid)

@@ -13,7 +13,7 @@ import importlib
 
 _LAZY = {
     "grain_material": "builder", "grain_material_for_radius": "builder",
-    "wall_material": "builder", "add_walls_box": "builder", "build_engines": "builder",
+    "wall_material": "builder", "copy_material": "builder", "add_walls_box": "builder", "build_engines": "builder",
     "add_grains": "builder", "set_time_step": "builder", "rescale_grain_density": "builder", "GRAVITY": "builder",
     "run_to_equilibrium": "equilibrium", "settle": "equilibrium", "NotSettled": "equilibrium", "exit_not_settled": "equilibrium",
     "save_checkpoint": "equilibrium", "load_checkpoint": "equilibrium",

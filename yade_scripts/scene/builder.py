@@ -56,6 +56,12 @@ def wall_material(spec, params, r_min):
     return O.materials.append(CohFrictMat(**kwargs))
 
 
+def copy_material(mat):
+    """A new material of the same class with every attribute of ``mat`` except its id and label
+    (not yet appended to O.materials)."""
+    return mat.__class__(**{k: v for k, v in mat.dict().items() if k not in ("id", "label")})
+
+
 def add_walls_box(lo, hi, mat, thickness):
     """Floor and four side walls (fixed boxes) around the interior [lo, hi]; {id: name}."""
     (x0, y0, z0), (x1, y1, z1) = lo, hi

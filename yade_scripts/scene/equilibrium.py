@@ -237,8 +237,8 @@ def _rattler_quench(grains, gravity):
     rolling off a steep contact; a grain with a single contact only loses its twist about that
     contact's normal (it moves nothing, and with twisting resistance off it would never stop).
     Two earlier rules biased the packing: quenching grains in contact that carried < half their
-    weight froze grains sliding off steep contacts (an unscaled smoke run
-    held unbalanced force 0.22 for 3e6 steps, exit 3), and zeroing the sideways velocity and spin
+    weight froze grains sliding off steep contacts (an unscaled smoke run held unbalanced force
+    0.22 for 3e6 steps, exit 3), and zeroing the sideways velocity and spin
     of contactless grains arrested the surface grains of unscaled runs early (coordination number
     -2.3 % on smoke, docs/specimen.md). Why at all: at the real density a caged fine bounces for
     ~100 ms of simulated time (restitution ~0.8 with local damping 0.2) while dt is ~4e-7 s, i.e.
@@ -268,14 +268,12 @@ def set_wall_friction(mu_wall, mu_f, keep=()):
     loses its stored shear force. Bodies whose ids are in ``keep`` are left as they are (they
     must not share a material with the others). Idempotent."""
     from yade import Vector3
+    from .builder import copy_material
     walls = {b.id for b in O.bodies if b is not None and not isinstance(b.shape, Sphere)
              and b.id not in keep}
     for k in keep:                  # a kept body gets its own copy of a shared wall material
         if any(O.bodies[i].material.id == O.bodies[k].material.id for i in walls):
-            mat = O.bodies[k].material
-            clone = type(mat)(**{a: getattr(mat, a) for a in (
-                "young", "poisson", "density", "frictionAngle", "isCohesive", "momentRotationLaw",
-                "etaRoll", "etaTwist", "alphaKr", "alphaKtw")})
+            clone = copy_material(O.bodies[k].material)
             O.bodies[k].material = O.materials[O.materials.append(clone)]
     fa = math.atan(mu_wall)
     for mid in {O.bodies[i].material.id for i in walls}:
