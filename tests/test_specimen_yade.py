@@ -82,6 +82,8 @@ def test_smoke_specimen(smoke_specimen, sample):
     assert 0.30 <= n <= 0.50, n
     eq = meta["equilibrium"]
     assert eq["met"] is True
+    # the skeleton bound belongs to an unscaled run's hand-over only (docs/contracts.md)
+    assert "skeleton_kinetic_energy_ratio_max" in eq and eq["skeleton_kinetic_energy_ratio_max"] is None
     assert eq["unbalanced_force"] < eq["unbalanced_force_max"]
     assert eq["kinetic_energy_ratio"] < eq["kinetic_energy_ratio_max"]
     assert meta["domain"]["max"][2] <= meta["box"]["max"][2]
