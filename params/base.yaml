@@ -32,7 +32,8 @@ numerics:
   unload_release_floor: false # true: the floor too (it set grains spinning and creeping without rolling resistance)
   # final settling at the real density (after the unloading; unscaled runs get it too), docs/specimen.md:
   final_dt_safety: 0.3       # dt = this * PWaveTimeStep: at the real density 0.6 PW grew unstable (quick GSD)
-  final_damping: 0.2         # local damping of the final settling: the deposit's, so only dt and the quench change
+  final_damping: 0.7         # local damping of the final settling. At 0.2 (the deposit's) quick never settled:
+                             # fines percolating through the pores kept Ek above the criterion (docs/specimen.md)
   rattler_quench_every: 20   # steps; contactless grains lose the upward part of their velocity (0 = off)
   # an unscaled run (s = 1) enters the final stage when its deposit has, against the criterion's
   # values: unbalanced force < handover_uf_factor x, kinetic-energy ratio < handover_ke_factor x

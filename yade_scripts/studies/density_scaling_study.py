@@ -35,8 +35,9 @@ sys.path.insert(0, os.path.dirname(HERE))
 from scene import packing  # noqa: E402
 from scene.params import ROOT  # noqa: E402
 
-# the smoke profile itself; only the hard limits are raised for the (17 x more steps) unscaled runs
-SMALL = ["equilibrium.max_steps=3000000", "equilibrium.max_simulated_time=10.0"]
+# smoke's hard limits raised for its (17 x more steps) unscaled runs; quick's own (2e6 steps, 20 s)
+# are enough, so a quick device run is the same run as the main job's or a launch.py specimen run
+SMALL = {"smoke": ["equilibrium.max_steps=3000000", "equilibrium.max_simulated_time=10.0"]}
 REFERENCE = ["density_scaling=1", "numerics.dt_safety=0.4"]
 
 
@@ -52,7 +53,7 @@ def run_one(sample, group, sets, seed, out_root, profile="smoke", extra=()):
         return out
     cmd = [sys.executable, os.path.join(ROOT, "yade_scripts", "launch.py"), "specimen",
            "--sample", sample, "--profile", profile, "--out", out, "--seed", str(seed)]
-    for s in SMALL + list(extra) + sets:
+    for s in SMALL.get(profile, []) + list(extra) + sets:
         cmd += ["--set", s]
     t0 = time.time()
     print(f"[study] {group} seed {seed}: " + " ".join(cmd), flush=True)
@@ -160,7 +161,7 @@ def main():
               f"left (mean so far)", flush=True)
     summary = {"sample": a.sample, "profile": a.profile, "extra_overrides": a.sets, "seeds": a.seeds,
                "reference_seeds": ref_seeds,
-               "small_profile": SMALL, "groups": groups,
+               "small_profile": SMALL.get(a.profile, []), "groups": groups,
                "runs": rows, "comparison": {}}
     for group, sets in groups.items():
         if group == "reference" or not rows[group] or not rows["reference"]:
