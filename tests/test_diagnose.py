@@ -199,3 +199,32 @@ def test_plan_table_rows_resolve_with_the_launchers_params(tmp_path):
         assert len(extra) <= 1 and p["seed"] == row["seed"]
         seen |= extra
     assert seen == {"twisting_resistance", "cohesion", "wall_friction", "clumps"}
+
+
+def test_saturating_response_keeps_the_truth_inside_its_intervals():
+    """A response that saturates (1 - exp(-s / 0.25), as rolling resistance moves N_c and porosity
+    on the smoke specimen), probed at 0 (4 seeds), 0.25 and 0.8 (one seed each), truth 0.5. A
+    quadratic through the three level means overshoots between 0.25 and 0.8 (on the smoke loop it
+    gave [0.71, 0.88] for 0.5). Measured with these seeds, 100 trials: the quadratic alone covers
+    the truth 84 times with its 95 % interval and 22 times with its 1 sigma one; the shape-
+    preserving interpolation 99 and 51 (51 < 68: still optimistic at 1 sigma on a strongly
+    saturating response)."""
+    rng = np.random.default_rng(16)
+    fp, _ = _library(rng)
+
+    def curve(s):
+        return (1.0 - np.exp(-s / 0.25)) * 3 * fp["cohesion"]
+
+    covered, covered_1s, trials = 0, 0, 100
+    for _ in range(trials):
+        base = rng.normal(0, SEED_SD, (4, J))
+        runs = {"cohesion": [(s, curve(s) + rng.normal(0, SEED_SD, J)) for s in (0.25, 0.8)]}
+        res = diagnose_arrays(curve(0.5) + rng.normal(0, SIGMA), SIGMA, LABELS, base, runs,
+                              neutral={"cohesion": 0.0})
+        top = res["candidates"][0]
+        assert res["verdict"] == "match"
+        lo, hi = top["interval_95"]
+        covered += lo <= 0.5 <= hi
+        covered_1s += top["interval"][0] <= 0.5 <= top["interval"][1]
+    print(f"95 % interval covers the truth in {covered}/{trials}, 1 sigma in {covered_1s}/{trials}")
+    assert covered >= 0.92 * trials and covered_1s >= 0.4 * trials, (covered, covered_1s)

@@ -67,18 +67,15 @@ def test_diagnose_ranks_the_hidden_effect_first(loop):
     assert d["n_simulations"] == 4 + 2 * 2 * 1    # baseline seeds + 2 candidates x 2 strengths x 1 seed
 
 
-@pytest.mark.xfail(reason="known, measured 2026-12-13: since the density-scaling device releases the "
-                          "side walls while unloading, the fitted mu_r is 0.80 with interval "
-                          "[0.71, 0.88] for the truth 0.5 (also with 2 plan seeds: [0.70, 0.91]). "
-                          "The response saturates above mu_r ~ 0.25 and the quadratic through 3 "
-                          "strengths is overconfident there; adding its model-shape uncertainty "
-                          "makes the interval [0.37, 0.88] but then cohesion fits too (cannot tell "
-                          "apart). Open: README Known limitations.", strict=False)
 def test_diagnose_recovers_the_hidden_strength_within_its_stated_uncertainty(loop):
     top = loop["diag"]["hidden"]["candidates"][0]
-    # the stated 1-sigma interval (Delta chi2 = 1 envelope; asymmetric when the response
-    # saturates, as rolling resistance does above mu_r ~ 0.25) holds the truth
-    lo, hi = top["interval"]
+    # The response saturates above mu_r ~ 0.25, so the data cannot tell 0.5 from 0.8: the honest
+    # answer is a wide interval. The 95 % interval (Delta chi2 = 4 envelope) must hold the truth;
+    # a 1 sigma interval misses it a third of the time by definition, so one realisation of the
+    # data cannot test it (tests/test_diagnose.py checks its coverage over many). Until
+    # 2026-12-13 the quadratic response overshot between the plan's strengths and stated
+    # [0.71, 0.88] for the truth 0.5.
+    lo, hi = top["interval_95"]
     assert lo <= HIDDEN_MU_R <= hi, top
 
 

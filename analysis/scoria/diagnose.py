@@ -9,8 +9,20 @@ The model's own variance v_cj(s) comes from the fit covariance, so seed scatter 
 
     chi2_c(s) = sum_j (f_cj(s) - m_j)^2 / (sigma_j^2 + v_cj(s)).
 
+When three or more strengths were run the response is a quadratic, except for an observable
+whose level means are monotone while the quadratic turns inside the explored range (a saturating
+response: the parabola would invent an extremum no run shows). Such an observable gets a band
+[lo_j(s), hi_j(s)] instead: a monotone response of one curvature sign through the level means
+lies between the chord of its segment and the neighbouring segments' lines extended into it, and
+between the two level means; its term is zero inside the band,
+(clip(m_j, lo_j, hi_j) - m_j)^2 / (sigma_j^2 + v_j(s)), v_j from the level means' seed scatter
+(``response_shape`` in the result names the shape per point: "quadratic", "linear" with two
+strengths, "monotone band"). Where chi2 is flat the fitted strength is the middle of the flat
+stretch and the intervals span it: the data do not locate the strength there.
+
 The fitted strength s* minimises chi2_c over the explored range; its 1-sigma interval is the
-envelope of the set where chi2_c(s) <= chi2_c(s*) + 1. A fit is *acceptable* when P(chi^2_{J-1} > chi2_c(s*)) >= ``P_ACCEPT``
+envelope of the set where chi2_c(s) <= chi2_c(s*) + 1, its 95 % interval (``interval_95``) the
+envelope where chi2_c(s) <= chi2_c(s*) + 4. A fit is *acceptable* when P(chi^2_{J-1} > chi2_c(s*)) >= ``P_ACCEPT``
 (0.01; J measured points, one fitted strength); the baseline is acceptable when
 P(chi^2_J > chi2_base) >= ``P_ACCEPT``. Verdicts:
 
@@ -107,11 +119,73 @@ class ResponseModel:
         W = np.diag(counts)
         self.cov_unit = np.linalg.pinv(G.T @ W @ G)          # times scatter_j^2 gives Cov_j
         self.coef = self.cov_unit @ G.T @ W @ means            # (degree+1, J)
+        self.levels, self.level_means, self.level_counts = levels, means, counts
+        # A quadratic through a saturating response (monotone level means) overshoots: it invents
+        # an extremum between the plan's strengths that no run shows (measured: N_c fell 3.39 ->
+        # 2.60 -> 2.47 at mu_r 0, 0.25, 0.8 and the parabola dipped to 2.26 at 0.56, which ruled
+        # out the true 0.5). Such observables get the shape-constrained band instead (band()).
+        self.banded = np.zeros(means.shape[1], bool)
+        if self.degree == 2 and abs(self.coef[2]).max() > 0:
+            d = np.diff(means, axis=0)
+            monotone = (d >= 0).all(axis=0) | (d <= 0).all(axis=0)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                turn = self.s0 - self.coef[1] / (2 * self.coef[2])
+            inside = (turn > self.range[0]) & (turn < self.range[1]) & (self.coef[2] != 0)
+            self.banded = monotone & inside
 
-    def predict(self, s):
-        """Mean (J) and variance (J) of the observables at strength ``s``."""
+    def shapes(self):
+        """Per observable: "quadratic", "linear" (two strengths) or "monotone band"."""
+        if self.degree < 2:
+            return ["linear"] * len(self.banded)
+        return ["monotone band" if f else "quadratic" for f in self.banded]
+
+    def _segment_line(self, k, s):
+        """Value at ``s`` of the straight line through level means k and k + 1."""
+        lv, y = self.levels, self.level_means
+        return y[k] + (y[k + 1] - y[k]) * (float(s) - lv[k]) / (lv[k + 1] - lv[k])
+
+    def _quadratic(self, s):
         g = (float(s) - self.s0) ** np.arange(self.degree + 1)
         return g @ self.coef, (g @ self.cov_unit @ g) * self.scatter ** 2
+
+    def _shape_band(self, s):
+        """Band of a monotone response of one curvature sign through the level means at ``s``."""
+        lv, y = self.levels, self.level_means
+        k = int(np.clip(np.searchsorted(lv, s, side="right") - 1, 0, len(lv) - 2))
+        w = (float(s) - lv[k]) / (lv[k + 1] - lv[k])
+        chord = self._segment_line(k, s)
+        var = ((1 - w) ** 2 / self.level_counts[k] + w ** 2 / self.level_counts[k + 1]) * self.scatter ** 2
+        if not 0.0 < w < 1.0:
+            return chord, chord, var
+        outer = [self._segment_line(n, s) for n in (k - 1, k + 1) if 0 <= n <= len(lv) - 2]
+        far = outer[0]
+        for o in outer[1:]:                      # the tighter neighbour bound: closest to the chord
+            far = np.where(np.abs(o - chord) < np.abs(far - chord), o, far)
+        far = np.clip(far, np.minimum(y[k], y[k + 1]), np.maximum(y[k], y[k + 1]))
+        return np.minimum(chord, far), np.maximum(chord, far), var
+
+    def band(self, s):
+        """(lo, hi, var), J each: the values the response can take at ``s`` and the variance
+        (from the seed scatter) of that range's ends.
+
+        Quadratic observables: lo = hi = the quadratic. Banded ones (monotone level means): the
+        response is assumed monotone with one sign of curvature between the explored strengths
+        (a saturating response is); such a curve lies between the chord of its segment and the
+        neighbouring segments' lines extended into it (a secant lies on the far side of a convex
+        or concave curve outside its own interval) and between the two level means (monotone).
+        Outside the explored range the end segment's line is extended (no band)."""
+        mean, var = self._quadratic(s)
+        if not self.banded.any():
+            return mean, mean, var
+        b_lo, b_hi, b_var = self._shape_band(s)
+        return (np.where(self.banded, b_lo, mean), np.where(self.banded, b_hi, mean),
+                np.where(self.banded, b_var, var))
+
+    def predict(self, s):
+        """Mean (J) and variance (J) of the observables at strength ``s``: the quadratic fit, or
+        the middle of the band for banded observables (see band())."""
+        lo, hi, var = self.band(s)
+        return 0.5 * (lo + hi), var
 
 
 def p_value(chi2, dof):
@@ -121,6 +195,11 @@ def p_value(chi2, dof):
 
 def _chi2_terms(pred, var, meas, sigma):
     return (pred - meas) ** 2 / (sigma ** 2 + var)
+
+
+def _band_terms(lo, hi, var, meas, sigma):
+    """chi^2 terms of measurements against a band of predictions: zero inside it."""
+    return _chi2_terms(np.clip(meas, lo, hi), var, meas, sigma)
 
 
 def fit_candidate(model, meas, sigma):
@@ -134,16 +213,23 @@ def fit_candidate(model, meas, sigma):
     else:
         lo = lo - EXTRAPOLATE * (hi - lo)
     grid = np.linspace(lo, hi, GRID_POINTS)
-    chi = np.array([_chi2_terms(*model.predict(s), meas, sigma).sum() for s in grid])
-    k = int(np.argmin(chi))
+    chi = np.array([_band_terms(*model.band(s), meas, sigma).sum() for s in grid])
+    # a band can make chi2 flat over a stretch: the best strength is the middle of the minima
+    ties = np.flatnonzero(chi <= chi.min() + 1e-9 * max(1.0, chi.min()))
+    k = int(ties[len(ties) // 2])
     inside = chi <= chi[k] + 1.0
     # The Delta chi2 = 1 set can be disjoint when the response is not monotonic (noise, quadratic
     # fits): its envelope is reported, so the uncertainty is never narrower than the data allow.
     left, right = int(np.argmax(inside)), int(len(grid) - 1 - np.argmax(inside[::-1]))
     disjoint = bool(not inside[left:right + 1].all())
+    inside95 = chi <= chi[k] + 4.0
+    left95, right95 = int(np.argmax(inside95)), int(len(grid) - 1 - np.argmax(inside95[::-1]))
     best = grid[k]
-    pred, var = model.predict(best)
+    lo_b, hi_b, var = model.band(best)
+    pred = np.clip(meas, lo_b, hi_b)         # the band's value nearest to each measurement
     return {"strength": float(best), "interval": [float(grid[left]), float(grid[right])],
+            "interval_95": [float(grid[left95]), float(grid[right95])],
+            "at_edge_95": bool(left95 == 0 or right95 == len(grid) - 1),
             "extrapolated": bool(best < model.range[0] or best > model.range[1]),
             "disjoint": disjoint,
             "strength_sigma": float(abs(grid[right] - grid[left]) / 2),
@@ -199,7 +285,8 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
                         "dof": J - 1, "chi2_per_dof": fit["chi2"] / max(J - 1, 1), "p_value": p,
                         "acceptable": p >= P_ACCEPT,
                         "explained": 1.0 - fit["chi2"] / chi2_base if chi2_base > 0 else 0.0,
-                        "fixes": fixes, "worsens": worsens, "n_runs": len(pts)})
+                        "fixes": fixes, "worsens": worsens, "n_runs": len(pts),
+                        "response_shape": dict(zip(labels, model.shapes()))})
     results.sort(key=lambda r: r["chi2"])
     out = {"baseline": {"chi2": chi2_base, "dof": J, "chi2_per_dof": chi2_base / J,
                         "p_value": p_base, "acceptable": p_base >= P_ACCEPT},
@@ -245,9 +332,13 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
     else:
         a = good[0]
         out["verdict"] = "match"
+        lo, hi = a["interval_95"]
         out["message"] = (f"missing effect: {a['candidate']} at strength {a['strength']:.4g} ± "
-                          f"{a['strength_sigma']:.2g} (chi2/dof {chi2_base / J:.3g} -> "
-                          f"{a['chi2_per_dof']:.3g}, p = {a['p_value']:.2g})")
+                          f"{a['strength_sigma']:.2g}, 95 % interval [{lo:.4g}, {hi:.4g}]"
+                          + (" (reaches the edge of the searched range: a bound, not an estimate)"
+                             if a["at_edge_95"] else "")
+                          + f" (chi2/dof {chi2_base / J:.3g} -> {a['chi2_per_dof']:.3g}, "
+                          f"p = {a['p_value']:.2g})")
     return out
 
 
@@ -284,15 +375,17 @@ def report_lines(result):
     lines = [f"baseline: chi2 = {b['chi2']:.3g} for {b['dof']} points, chi2/dof = {b['chi2_per_dof']:.3g},"
              f" p = {b['p_value']:.2g} ({'acceptable' if b['acceptable'] else 'FAILS'}; threshold p >= {P_ACCEPT})",
              f"{'candidate':<22} {'best chi2/dof':>13} {'p':>8} {'explained':>9} {'fitted strength (1 sigma)':>34}"
-             "  fixes / worsens"]
+             f" {'95 % interval':>16}  fixes / worsens"]
     for r in result["candidates"]:
         edge = (" (edge of the searched range)" if r["at_edge"] else "") + (
             " (extrapolated beyond the plan's strengths)" if r.get("extrapolated") else "") + (
             " (Delta chi2 = 1 set not connected: envelope)" if r.get("disjoint") else "")
         lines.append(f"{r['candidate']:<22} {r['chi2_per_dof']:>13.3g} {r['p_value']:>8.2g} "
                      f"{100 * r['explained']:>8.0f}% {r['strength']:>14.4g} ± {r['strength_sigma']:<8.2g}"
-                     f"[{r['interval'][0]:.3g}, {r['interval'][1]:.3g}]{edge}  "
-                     f"fixes: {', '.join(r['fixes']) or '-'}; worsens: {', '.join(r['worsens']) or '-'}")
+                     f"[{r['interval'][0]:.3g}, {r['interval'][1]:.3g}]{edge} "
+                     + (f"[{r['interval_95'][0]:.3g}, {r['interval_95'][1]:.3g}]"
+                        + (" (edge)" if r.get("at_edge_95") else "") if "interval_95" in r else "")
+                     + f"  fixes: {', '.join(r['fixes']) or '-'}; worsens: {', '.join(r['worsens']) or '-'}")
     lines.extend(f"warning: {w}" for w in result.get("warnings", []))
     lines.append(f"verdict: {result['verdict']}: {result['message']}")
     return lines
