@@ -206,9 +206,9 @@ def test_saturating_response_keeps_the_truth_inside_its_intervals():
     on the smoke specimen), probed at 0 (4 seeds), 0.25 and 0.8 (one seed each), truth 0.5. A
     quadratic through the three level means overshoots between 0.25 and 0.8 (on the smoke loop it
     gave [0.71, 0.88] for 0.5). Measured with these seeds, 100 trials: the quadratic alone covers
-    the truth 84 times with its 95 % interval and 22 times with its 1 sigma one; the shape-
-    preserving interpolation 99 and 51 (51 < 68: still optimistic at 1 sigma on a strongly
-    saturating response)."""
+    the truth 84 times with its 95 % interval and 22 times with its 1 sigma one; a straight line
+    between the levels (with a shape variance) 99 and 51; the monotone band 100 and 92 (more than
+    68: where the band makes chi2 flat the interval spans the stretch the data cannot resolve)."""
     rng = np.random.default_rng(16)
     fp, _ = _library(rng)
 
