@@ -71,13 +71,12 @@ table_runs() {
     grep -v '^[[:space:]]*#' "$1" | awk 'NF && !h {h=1; next} NF {print $1}' | sed "s|^|runs/$name/|"
 }
 
-# A table is done when every run folder has its meta.yaml (exports are renamed into place
-# complete, so a folder with meta.yaml is a finished run): the main job can be killed and rerun.
+# Every job of a table checks its own folder first (scene.exit_if_exported): exported with the
+# same resolved params -> exits at once; other params (e.g. a changed default) -> runs again and
+# replaces the export when done; killed -> resumes from its checkpoint. So the main job can be
+# killed and rerun, and never reports specimens made with other params.
 run_table() {
-    local t=$1 missing=0 r
-    for r in $(table_runs "$t"); do [ -f "$r/meta.yaml" ] || missing=1; done
-    if [ $missing = 0 ]; then say "$t: every run already exported, skipping"; return; fi
-    launch batch "$t"
+    launch batch "$1"
 }
 
 main_specimens() {

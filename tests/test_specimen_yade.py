@@ -214,6 +214,17 @@ def test_checkpoint_resume_after_kill(tmp_path):
     assert resumed_at > 0 and run["meta"]["steps"] > resumed_at
     assert run["meta"]["equilibrium"]["met"] is True
     assert not (out / ".checkpoint").exists(), "checkpoint removed by the atomic export"
+    # the same command again: a no-op that leaves the export untouched
+    stamp = (out / "meta.yaml").stat().st_mtime_ns
+    again = subprocess.run(args, capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert again.returncode == 0 and "already exported with these params" in again.stdout, again.stdout[-2000:]
+    assert (out / "meta.yaml").stat().st_mtime_ns == stamp
+    # changed params run again (here to a failing hard limit): named, and the old export survives
+    other = subprocess.run(args + ["--set", "equilibrium.max_steps=400"], capture_output=True,
+                           text=True, timeout=300, cwd=ROOT)
+    assert other.returncode == 3, other.stdout[-2000:] + other.stderr[-2000:]
+    assert "exported with other params (differs in: equilibrium.max_steps)" in other.stdout
+    assert (out / "meta.yaml").stat().st_mtime_ns == stamp
 
 
 def test_yade_batch_table_runs_and_overrides(tmp_path):

@@ -127,6 +127,7 @@ def main():
     from yade import O
     import scene
     from scene.spec import spec_from_params
+    scene.exit_if_exported(params, out_dir, "repose")
     print("[repose] " + P.describe_scaling(params), flush=True)
     print(f"[repose] lift speed {rep['lift_speed']} m/s; floor: smooth fixed box with wall friction "
           f"atan({params['walls']['mu']:g}) and the grains' rolling resistance; stiffness model "

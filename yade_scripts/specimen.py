@@ -73,6 +73,7 @@ def main():
     from yade import O
     from yade.wrapper import Sphere
     import scene
+    scene.exit_if_exported(params, out_dir, "specimen")
     print("[specimen] " + P.describe_scaling(params), flush=True)
     spec = spec_from_params(params)
     print(f"[specimen] effects {spec.applied}; time saving {spec.time_saving}", flush=True)

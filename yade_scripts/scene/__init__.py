@@ -18,7 +18,7 @@ _LAZY = {
     "run_to_equilibrium": "equilibrium", "settle": "equilibrium", "NotSettled": "equilibrium", "exit_not_settled": "equilibrium",
     "save_checkpoint": "equilibrium", "load_checkpoint": "equilibrium",
     "criterion_text": "equilibrium",
-    "resume_or_build": "checkpoint",
+    "resume_or_build": "checkpoint", "exit_if_exported": "checkpoint",
     "export_run": "export", "sphere_index": "export",
 }
 

@@ -11,12 +11,49 @@ Example (inside yade)
 """
 import os
 import shutil
+import sys
 import time
 
 import yaml
 
 from . import params as P
 from .equilibrium import load_checkpoint
+
+
+def _differing_keys(a, b, prefix=""):
+    """Dotted keys whose values differ between two plain params trees."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = []
+        for k in sorted(set(a) | set(b), key=str):
+            out += _differing_keys(a.get(k), b.get(k), f"{prefix}{k}.")
+        return out
+    return [] if a == b else [prefix.rstrip(".")]
+
+
+def exit_if_exported(params, out_dir, label):
+    """Exit 0 when OUT_DIR already holds an export made with exactly these resolved params.
+
+    Running the same command (or the same yade-batch table) again is then a no-op, whereas
+    changed params (a new default in base.yaml, another --set) run it again and replace the old
+    export atomically at the end; the keys that changed are printed.
+    """
+    meta = os.path.join(out_dir, "meta.yaml")
+    if not os.path.isfile(meta):
+        return
+    try:
+        with open(meta) as fh:
+            old = (yaml.safe_load(fh) or {}).get("params")
+    except (OSError, yaml.YAMLError):
+        old = None
+    new = P.to_plain(params)
+    if old == new:
+        print(f"[{label}] {out_dir} was already exported with these params: nothing to do "
+              "(change a param or remove the folder to run it again)", flush=True)
+        sys.exit(0)
+    keys = _differing_keys(old, new) if isinstance(old, dict) else ["(unreadable meta.yaml)"]
+    print(f"[{label}] {out_dir} was exported with other params (differs in: "
+          f"{', '.join(keys[:8])}{' ...' if len(keys) > 8 else ''}): running again; the old export "
+          "is replaced when the new one is complete", flush=True)
 
 
 def resume_or_build(params, out_dir, build, label):
