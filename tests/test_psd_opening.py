@@ -320,16 +320,24 @@ def test_ball_through_point_is_globally_optimal(r_min, r_max, n, edge, seed):
     assert np.sum(short > 1e-9) == 0, (np.sum(short > 1e-9), short.max())
 
 
-def test_caps_cover_against_dense_directions():
-    """caps_cover(level) proves min_u H(u) >= level: it must say True below the minimum of H
-    over 20,000 directions (minus the grid's error) and False above it."""
-    from scoria.psd_opening import _inverted, caps_cover, fibonacci_directions
+def cap_terms(n_points, k):
+    """Terms a (n, k), b (n, k, 3) of H for random void points of a small ratio-22 packing
+    (with the packing (c, r) and the points x)."""
+    from scoria.psd_opening import _inverted
     c, r = power_law_rsa(300, 30.0, 0.425, 9.5, 8)
     solid = SolidDistance(c, r)
     rng = np.random.default_rng(8)
     x = rng.uniform(8, 22, (4000, 3))
-    x = x[solid.rho(x) > 0][:300]
-    a, b = _inverted(solid, x, solid.nearest(x, 8))
+    x = x[solid.rho(x) > 0][:n_points]
+    a, b = _inverted(solid, x, solid.nearest(x, k))
+    return a, b, c, r, x
+
+
+def test_caps_cover_against_dense_directions():
+    """caps_cover(level) proves min_u H(u) >= level: it must say True below the minimum of H
+    over 20,000 directions (minus the grid's error) and False above it."""
+    from scoria.psd_opening import caps_cover, fibonacci_directions
+    a, b, _, _, x = cap_terms(300, 8)
     dirs = fibonacci_directions(20000)
     Hmin = np.array([(a[i][None] + dirs @ b[i].T).max(axis=1).min() for i in range(len(x))])
     # the grid's spacing (~0.025 rad) bounds how far below the grid minimum the true one is

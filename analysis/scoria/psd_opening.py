@@ -95,6 +95,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 from scipy.spatial import ConvexHull, Delaunay, QhullError, cKDTree
 
+from . import psd_kernels
 from .progress import Progress
 from .psd_solid import SolidDistance
 
@@ -333,12 +334,15 @@ def _rows_key(a):
     return a.view(np.dtype((np.void, a.dtype.itemsize * a.shape[1]))).reshape(-1)
 
 
-def _swap_step(solid, c, q, r_limit):
+def _swap_step(solid, c, q, r_limit, fast=False):
     """Empty balls tangent to 3 of the 4 spheres q (m, 4) of each vertex (centres c (m, 3))
     and to one of its N_SWAP nearest other spheres, empty over those nearest (the exact test
-    follows): centres (k, 3), radii (k,), sorted quadruples (k, 4)."""
+    follows): centres (k, 3), radii (k,), sorted quadruples (k, 4). ``fast``: the compiled
+    kernel after the nearest-sphere query (same balls in the same order)."""
     m = len(c)
     nb = solid.nearest(c, N_SWAP)                                        # (m, K)
+    if fast:
+        return psd_kernels.swap_balls(solid.centres, solid.radii, c, q, nb, r_limit)
     K = nb.shape[1]
     tri = np.repeat(q[:, _TRIPLES][:, :, None, :], K, axis=2)            # (m, 4, K, 3)
     quad = np.concatenate([tri, np.broadcast_to(nb[:, None, :, None], (m, 4, K, 1))], axis=3)
@@ -360,7 +364,7 @@ def _swap_step(solid, c, q, r_limit):
     return cc[ok], rr[ok], np.sort(qq[ok], axis=1)
 
 
-def apollonius_vertices(solid, simplices=None, max_rounds=200, progress_stream=None):
+def apollonius_vertices(solid, simplices=None, max_rounds=200, progress_stream=None, fast=False):
     """All vertices of the Apollonius (additively weighted Voronoi) diagram reachable from
     the regular triangulation: empty balls tangent to 4 spheres, and which are local maxima
     of rho.
@@ -376,6 +380,8 @@ def apollonius_vertices(solid, simplices=None, max_rounds=200, progress_stream=N
     A vertex is a local maximum iff the origin is in the hull of its contact directions
     (by Caratheodory, of some 4 of them: all 4-subsets of up to 8 contacts are tried for
     balls touching more than 4 spheres, as in lattices).
+
+    ``fast``: the compiled swap step (:func:`scoria.psd_kernels.swap_balls`).
 
     Returns centres (m, 3), exact radii (m,) m, and the local-maximum mask (m,).
     """
@@ -394,7 +400,7 @@ def apollonius_vertices(solid, simplices=None, max_rounds=200, progress_stream=N
     prog = Progress(len(C), "psd: Apollonius vertices", unit="vertices", stream=progress_stream)
 
     def step(sl):
-        out = _swap_step(solid, C[sl], Q[sl], r_limit)
+        out = _swap_step(solid, C[sl], Q[sl], r_limit, fast)
         prog.update(sl.stop - sl.start)
         return out
 
@@ -795,14 +801,21 @@ def _inverted(solid, x, nb):
     return r / p, d / p[..., None]
 
 
-def _through_point(solid, x, nb, certify=True):
+def _through_point(solid, x, nb, certify=True, fast=False):
     """Largest void ball through x (closed-form inversion search) over neighbours ``nb``.
 
     Returns s (n,) radius (m; inf when unbounded) and u (n, 3) unit direction to its centre
     (``certify``: the global minimum of H over the neighbours, see :func:`_certify_global`;
-    otherwise the best local minimum the coarse search and polish found).
+    otherwise the best local minimum the coarse search and polish found). ``fast``: the
+    compiled kernels (:mod:`scoria.psd_kernels`), same search point by point.
     """
     a, b = _inverted(solid, x, nb)
+    if fast:
+        u, Hu = psd_kernels.local_search(a, b, _DIRS, N_POOL, N_NEAREST, N_POLISH_ROUNDS,
+                                         N_COARSE_BEST)
+        if certify:
+            u, Hu = _certify_global(a, b, u, Hu, fast=True)
+        return _radius(Hu), u
     rows = np.arange(len(x))[:, None]
     Hall = a[:, None, :] + (b @ _DIRS.T).transpose(0, 2, 1)       # (n, M, K); matmul >> einsum
     arg = Hall.argmax(axis=2)
@@ -822,16 +835,16 @@ def _radius(Hu):
         return np.where(Hu > 0, 0.5 / Hu, np.inf)
 
 
-def _void_ball_through(solid, x, nb, cap):
+def _void_ball_through(solid, x, nb, cap, fast=False):
     """Best ball through x over neighbours nb (n, K), certified against the whole packing.
 
     The local search runs first; only the balls it finds void (rho of the centre >= the
     radius) are then made globally optimal over the neighbours (:func:`_certify_global`):
     the others are redone with more neighbours anyway. Returns s (n,) m, u (n, 3), whether
     (s, u) is void, the largest void ball seen (s (n,), 0 where none, and its u), and the
-    centre (n, 3) of the local search's ball.
+    centre (n, 3) of the local search's ball. ``fast``: the compiled kernels.
     """
-    s, u = _through_point(solid, x, nb, certify=False)
+    s, u = _through_point(solid, x, nb, certify=False, fast=fast)
     s = np.minimum(s, cap)
     local_centre = x + s[:, None] * u
     void = solid.rho(local_centre) >= s * (1 - CERT_TOL)
@@ -841,7 +854,7 @@ def _void_ball_through(solid, x, nb, cap):
     if v.size:
         a, b = _inverted(solid, x[v], nb[v])
         Hu = 0.5 / s[v]
-        u2, Hu2 = _certify_global(a, b, u[v].copy(), Hu.copy())
+        u2, Hu2 = _certify_global(a, b, u[v].copy(), Hu.copy(), fast=fast)
         grew = np.nonzero(Hu2 < Hu)[0]
         if grew.size:
             g = v[grew]
@@ -951,10 +964,14 @@ def _uncovered_direction(a, b, level, slack=1e-12):
     return v, Hv
 
 
-def _certify_global(a, b, u, Hu):
+def _certify_global(a, b, u, Hu, fast=False):
     """Make (u, Hu) the global minimum of H on the sphere to GLOBAL_TOL relative: while a
     direction with H <= Hu (1 - GLOBAL_TOL) exists (:func:`_uncovered_direction`), polish
-    again from it (at most N_CERT_ROUNDS times; each round lowers Hu)."""
+    again from it (at most N_CERT_ROUNDS times; each round lowers Hu). ``fast``: the
+    compiled kernel (u and Hu are updated in place)."""
+    if fast:
+        return psd_kernels.certify_global(a, b, u, Hu, GLOBAL_TOL, N_CERT_ROUNDS, N_POOL,
+                                          N_NEAREST, N_POLISH_ROUNDS, N_COARSE_BEST)
     todo = np.nonzero(np.isfinite(Hu) & (Hu > 0))[0]   # Hu <= 0: unbounded ball
     for _ in range(N_CERT_ROUNDS):
         if not todo.size:
@@ -974,7 +991,7 @@ def _certify_global(a, b, u, Hu):
     return u, Hu
 
 
-def caps_cover(a, b, level, slack=SKIP_SLACK):
+def caps_cover(a, b, level, slack=SKIP_SLACK, fast=False):
     """Whether ``min_{|u|=1} max_k (a_k + b_k . u) >= level`` (n,) is proven, for terms a
     (n, K), b (n, K, 3): the caps ``{b_k . u >= level - a_k}`` cover the sphere.
 
@@ -982,8 +999,10 @@ def caps_cover(a, b, level, slack=SKIP_SLACK):
     neighbours of x, no void ball through x has a radius above 1/(2 level). Test of
     :func:`_uncovered_direction` (crossings of two cap circles, one point per circle), with
     every candidate within ``slack`` (relative) of the level counted as uncovered: rounding
-    can only make it answer False. No cap at all: False.
+    can only make it answer False. No cap at all: False. ``fast``: the compiled kernel.
     """
+    if fast:
+        return psd_kernels.caps_cover(a, b, np.asarray(level, float), slack)
     has_cap = np.any(a + np.sqrt(_dot(b, b)) > level[:, None], axis=1)
     out = np.zeros(len(a), bool)
     i = np.nonzero(has_cap & np.isfinite(level) & (level > 0))[0]
@@ -1019,14 +1038,19 @@ class Opening:
     workers : threads (1 = single core): the k-d tree queries of the build use ``workers``
         threads (scipy), :meth:`diameters` runs ``workers`` chunks of points at once
         (numpy and scipy release the GIL in their loops). Results do not depend on it.
+    numba : use the compiled kernels of :mod:`scoria.psd_kernels` (True / False); default
+        :func:`scoria.psd_kernels.enabled` (numba installed and ``SCORIA_NO_NUMBA`` unset).
+        Same search, results equal to rounding. The attribute ``fast`` may be changed later.
     """
 
     def __init__(self, centres, radii, cap=None, refine=None, progress_stream=None, workers=1,
-                 explore=True, skip_through=None, vertex_method="apollonius"):
+                 explore=True, skip_through=None, vertex_method="apollonius", numba=None):
         if vertex_method not in ("apollonius", "seeds"):
             raise ValueError(f"vertex_method must be 'apollonius' or 'seeds', not {vertex_method!r}")
         seeds = vertex_method == "seeds"
         self.vertex_method = vertex_method
+        #: whether the compiled kernels run (see psd_kernels.enabled)
+        self.fast = psd_kernels.enabled(numba)
         self.refine = seeds if refine is None else bool(refine)
         self.skip_through = (not self.refine) if skip_through is None else bool(skip_through)
         #: points whose search for a ball through x was skipped / all points, so far
@@ -1042,7 +1066,8 @@ class Opening:
         #: build timings (s) and counts
         self.build_info = {"vertex_method": vertex_method}
         if not seeds:
-            ac, ar, amax = apollonius_vertices(self.solid, progress_stream=progress_stream)
+            ac, ar, amax = apollonius_vertices(self.solid, progress_stream=progress_stream,
+                                               fast=self.fast)
             vc, vr = ac[amax], ar[amax]
             self.build_info.update(enumeration_s=time.monotonic() - t0, n_apollonius=len(ar))
         else:
@@ -1128,7 +1153,7 @@ class Opening:
             # No ball through x can beat r where the caps of the 16 neighbours cover the
             # sphere at the level 1/(2r) (their H alone is >= 1/(2r) in every direction).
             a, b = _inverted(solid, x, nb)
-            skip = caps_cover(a, b, 0.5 / r)
+            skip = caps_cover(a, b, 0.5 / r, fast=self.fast)
             search = np.nonzero(~skip)[0]
             with self._count_lock:
                 self.n_skipped += int(skip.sum())
@@ -1165,7 +1190,7 @@ class Opening:
         """Largest certified void ball through each point x (n, 3): radii (n,) m, centres
         (n, 3), and the local search's centres (n, 3) (see :func:`_void_ball_through`)."""
         solid = self.solid
-        s, u, void, fb_s, fb_u, c_local = _void_ball_through(solid, x, nb, self.cap)
+        s, u, void, fb_s, fb_u, c_local = _void_ball_through(solid, x, nb, self.cap, self.fast)
         still = np.nonzero(~void)[0]
         # A sphere beyond the neighbours cuts the ball: redo with more of them (98.6 % of
         # the benchmark's retries certify with 32, all with 48), then shrink along the ray;
@@ -1174,7 +1199,7 @@ class Opening:
             if not still.size:
                 break
             s2, u2, ok2, f2, fu2, _ = _void_ball_through(solid, x[still], solid.nearest(x[still], k),
-                                                     self.cap)
+                                                         self.cap, self.fast)
             s[still], u[still] = s2, u2
             up = f2 > fb_s[still]
             fb_s[still[up]], fb_u[still[up]] = f2[up], fu2[up]
