@@ -180,3 +180,29 @@ def test_numpy_fallback_without_numba(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "1.464102"
+
+
+@needs_numba
+def test_grid_queries_agree_with_the_k_d_trees():
+    """The compiled rho (cell grids) gives the k-d trees' exact rho bitwise, near and far
+    from the packing, and the compiled containment query the BallSet's values."""
+    from scoria.psd_opening import BallSet
+    c, r = power_law_rsa(1500, 75.0, 0.425, 9.5, 6)
+    kd, grid = SolidDistance(c, r), psd_kernels.GridSolid(c, r)
+    rng = np.random.default_rng(2)
+    x = np.concatenate([rng.uniform(-40, 115, (3000, 3)), rng.uniform(20, 55, (3000, 3))])
+    assert np.array_equal(kd.rho(x), grid.rho(x))
+    op = Opening(c, r, numba=False)
+    balls = op.vertices
+    gb = psd_kernels.GridBalls(balls)
+    y = np.concatenate([x, op.vertex_centres + rng.normal(size=op.vertex_centres.shape) * 0.05])
+    v0, i0 = balls.max_containing(y)
+    v1, i1 = gb.max_containing(y)
+    assert np.array_equal(v0, v1)
+    hit = i1 >= 0
+    assert np.all(np.linalg.norm(y[hit] - balls.centres[i1[hit]], axis=1)
+                  <= balls.radii[i1[hit]] * (1 + 1e-12))
+    # a set with balls bigger than the grid's limit (4 cells) goes partly to the k-d classes
+    big = BallSet(np.concatenate([balls.centres, [[37.0, 37, 37]]]),
+                  np.concatenate([balls.radii, [30.0]]))
+    assert np.array_equal(big.max_containing(y)[0], psd_kernels.GridBalls(big).max_containing(y)[0])

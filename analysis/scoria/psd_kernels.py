@@ -8,14 +8,22 @@ compute the same thing point by point (one loop per point instead of arrays over
   covering certificate of the global minimum of H (:func:`local_search`,
   :func:`certify_global`, :func:`uncovered_direction`);
 * the skip test (:func:`caps_cover`);
-* the swap step of the Apollonius enumeration (:func:`swap_balls`).
+* the swap step of the Apollonius enumeration (:func:`swap_balls`);
+* the exact distance to the solid rho near the packing (:class:`GridSolid`: cell grids per
+  radius class instead of k-d trees; the same value bitwise) and the vertex-ball
+  containment query (:class:`GridBalls`: one grid cell per query).
+The k nearest spheres stay with scipy's k-d trees (a grid version was no faster).
 
-Same formulas, same order of candidates, same tolerances. What differs from the numpy path:
-rounding (loops instead of BLAS matmul), ties broken by the lower index (numpy's quicksort
-breaks ties in no fixed order), and the covering test of one point uses only its own caps
+Same formulas, same order of candidates, same tolerances, and the same rounding where it
+decides anything: the sums are taken in numpy's einsum order and the H of the candidates
+as OpenBLAS's matmul rounds them (fma), because near a sphere the candidate formulas are
+ill-conditioned and the terms tied at a candidate are ranked by rounding (see _dot3,
+_hmax). What still differs from the numpy path: ties broken by the lower index (numpy's
+quicksort breaks ties in no fixed order), and the covering test of one point uses only its own caps
 (numpy pads a block of points to the block's largest number of caps with terms that are
 covered or capless, which change nothing but rounding). So results agree to rounding, not
-bitwise (see tests/test_psd_kernels.py and docs/psd.md, "Benchmark, third round").
+bitwise in general (measured on 2x10^4 benchmark points: equal to 2e-15 Dmin; see
+tests/test_psd_kernels.py and docs/psd.md, "Benchmark, third round").
 
 One place decides which path runs: :func:`enabled` (numba importable, and the environment
 variable ``SCORIA_NO_NUMBA`` not set to a non-empty value other than "0"; an explicit
@@ -25,6 +33,8 @@ import math
 import os
 
 import numpy as np
+
+from .psd_solid import SolidDistance
 
 try:
     import numba
@@ -563,3 +573,251 @@ def swap_balls(C, R, c, q, nb, r_limit):
             oq[w] = qq[o]
             w += 1
     return oc, orr, oq
+
+
+# ---------------------------------------------------------------------------------------
+# Spatial queries: one uniform cell grid per radius class (the classes of SolidDistance)
+# ---------------------------------------------------------------------------------------
+
+@_jit
+def _ring_bound(x, lo, h, dims, i0, s):
+    """Lower bound of the distance from x to every cell of the grid outside the cube of
+    Chebyshev radius s - 1 around cell i0 (inf when that cube covers the whole grid)."""
+    lb = np.inf
+    for a in range(3):
+        if i0[a] - s + 1 > 0:                               # cells below the cube's face
+            lb = min(lb, x[a] - (lo[a] + (i0[a] - s + 1) * h))
+        if i0[a] + s < dims[a]:                             # cells above it
+            lb = min(lb, (lo[a] + (i0[a] + s) * h) - x[a])
+    # a centre filed by floor((c - lo) / h) may lie an ulp outside its cell
+    return max(lb - 1e-9 * h, 0.0)
+
+
+@_jit
+def _home_cell(x, lo, h, dims, i0):
+    for a in range(3):
+        i = int(math.floor((x[a] - lo[a]) / h)) if math.isfinite(x[a]) else 0
+        i0[a] = min(max(i, 0), dims[a] - 1)
+
+
+@_jit
+def grid_rho(points, C, R, lo, h, dims, cell_off, start, items, r_hi):
+    """numpy: SolidDistance.rho (exact min_i |x - c_i| - r_i) and the nearest sphere."""
+    n = len(points)
+    best = np.empty(n)
+    arg = np.zeros(n, np.int64)
+    i0 = np.empty(3, np.int64)
+    for i in range(n):
+        x = points[i]
+        b = np.inf
+        bj = 0
+        for c in range(len(h)):
+            st = start[cell_off[c]:cell_off[c + 1] + 1]
+            lo_c, h_c, dims_c = lo[c], h[c], dims[c]
+            _home_cell(x, lo_c, h_c, dims_c, i0)
+            s = 0
+            while True:
+                lb = _ring_bound(x, lo_c, h_c, dims_c, i0, s) if s > 0 else 0.0
+                if lb - r_hi[c] >= b:
+                    break
+                ia0, ia1 = max(i0[0] - s, 0), min(i0[0] + s, dims_c[0] - 1)
+                ib0, ib1 = max(i0[1] - s, 0), min(i0[1] + s, dims_c[1] - 1)
+                ic0, ic1 = max(i0[2] - s, 0), min(i0[2] + s, dims_c[2] - 1)
+                for ia in range(ia0, ia1 + 1):
+                    ea = ia == i0[0] - s or ia == i0[0] + s
+                    for ib in range(ib0, ib1 + 1):
+                        eb = ea or ib == i0[1] - s or ib == i0[1] + s
+                        for ic in range(ic0, ic1 + 1):
+                            if not (eb or ic == i0[2] - s or ic == i0[2] + s):
+                                continue
+                            cell = (ia * dims_c[1] + ib) * dims_c[2] + ic
+                            for t in range(st[cell], st[cell + 1]):
+                                j = items[t]
+                                dx, dy, dz = x[0] - C[j, 0], x[1] - C[j, 1], x[2] - C[j, 2]
+                                d = math.sqrt((dx * dx + dy * dy) + dz * dz) - R[j]
+                                if d < b:
+                                    b = d
+                                    bj = j
+                if lb == np.inf or (ia0 == 0 and ib0 == 0 and ic0 == 0 and ia1 == dims_c[0] - 1
+                                    and ib1 == dims_c[1] - 1 and ic1 == dims_c[2] - 1):
+                    break
+                s += 1
+        best[i] = b
+        arg[i] = bj
+    return best, arg
+
+
+def _grid_arrays(centres, class_ids, per_cell=1.0):
+    """Flat cell grids (CSR) of the sphere classes ``class_ids`` (list of id arrays)."""
+    los, hs, dims, offs, starts, items, ns = [], [], [], [0], [], [], []
+    for ids in class_ids:
+        c = centres[ids]
+        lo = c.min(axis=0)
+        ext = np.maximum(c.max(axis=0) - lo, 1e-12)
+        h = float((np.prod(ext) * per_cell / len(ids)) ** (1 / 3))
+        h = max(h, float(ext.max()) / 250)                   # at most 251 cells per axis
+        d = np.floor(ext / h).astype(np.int64) + 1
+        cell = np.minimum(np.floor((c - lo) / h).astype(np.int64), d - 1)
+        flat = (cell[:, 0] * d[1] + cell[:, 1]) * d[2] + cell[:, 2]
+        order = np.argsort(flat, kind="stable")
+        counts = np.bincount(flat, minlength=int(np.prod(d)))
+        st = np.concatenate([[0], np.cumsum(counts)]) + sum(len(i) for i in items)
+        los.append(lo)
+        hs.append(h)
+        dims.append(d)
+        starts.append(st if not starts else st[1:])
+        offs.append(offs[-1] + int(np.prod(d)))
+        items.append(ids[order])
+        ns.append(len(ids))
+    return (np.array(los), np.array(hs), np.array(dims, np.int64), np.array(offs, np.int64),
+            np.concatenate(starts).astype(np.int64), np.concatenate(items).astype(np.int64),
+            np.array(ns, np.int64))
+
+
+class GridSolid(SolidDistance):
+    """:class:`scoria.psd_solid.SolidDistance` whose :meth:`rho` runs in the compiled
+    kernels for points near the packing (one cell grid per radius class, searched in rings
+    until no cell left can hold a closer sphere; the same exact value, bitwise on the
+    benchmark's points, and 2.5x faster there). Points beyond the grids (where the rings
+    would sweep whole grids) and :meth:`nearest` stay with the k-d trees: the grids found
+    the same neighbour sets, but no faster, and with ties (tangent balls) in another order."""
+
+    def __init__(self, centres, radii, workers=1):
+        super().__init__(centres, radii, workers=workers)
+        self._add_grids()
+
+    @classmethod
+    def from_solid(cls, solid):
+        """The same packing (and k-d trees) as ``solid``, with the compiled rho."""
+        out = cls.__new__(cls)
+        out.__dict__.update(solid.__dict__)
+        out._add_grids()
+        return out
+
+    def _add_grids(self):
+        self._grid = _grid_arrays(self.centres, [ids for ids, _, _ in self.classes], per_cell=1.0)
+        self._r_hi = np.array([r for _, _, r in self.classes])
+        self._box = (self.centres.min(axis=0) - self.r_max, self.centres.max(axis=0) + self.r_max)
+
+    #: False: the k-d tree rho of SolidDistance (the numpy path; see Opening.fast)
+    compiled = True
+
+    def rho(self, points, return_index=False):
+        if not self.compiled:
+            return super().rho(points, return_index=return_index)
+        pts = np.ascontiguousarray(points, dtype=float).reshape(-1, 3)
+        near = np.all((pts >= self._box[0]) & (pts <= self._box[1]), axis=1)
+        if near.all():
+            lo, h, dims, off, start, items, _ = self._grid
+            best, arg = grid_rho(pts, self.centres, self.radii, lo, h, dims, off, start, items,
+                                 self._r_hi)
+        else:
+            best = np.empty(len(pts))
+            arg = np.empty(len(pts), np.int64)
+            best[~near], arg[~near] = super().rho(pts[~near], return_index=True)
+            if near.any():
+                best[near], arg[near] = self.rho(pts[near], return_index=True)
+        return (best, arg) if return_index else best
+
+
+@_jit
+def _fill_ball_grid(centres, radii, lo, h, dims, start, items, count_only):
+    """Count (count_only: in start[cell + 1]) or file (in items, from start) the balls into
+    every cell their bounding box meets (with 1e-9 of slack: the query's cell of a point in
+    a ball, floor((x - lo) / h), is then always one of them)."""
+    fill = start[:-1].copy()
+    i_lo = np.empty(3, np.int64)
+    i_hi = np.empty(3, np.int64)
+    for b in range(len(radii)):
+        rb = radii[b] * (1 + 1e-9)
+        for a in range(3):
+            i_lo[a] = min(max(int(math.floor((centres[b, a] - rb - lo[a]) / h - 1e-9)), 0), dims[a] - 1)
+            i_hi[a] = min(max(int(math.floor((centres[b, a] + rb - lo[a]) / h + 1e-9)), 0), dims[a] - 1)
+        for ia in range(i_lo[0], i_hi[0] + 1):
+            for ib in range(i_lo[1], i_hi[1] + 1):
+                for ic in range(i_lo[2], i_hi[2] + 1):
+                    cell = (ia * dims[1] + ib) * dims[2] + ic
+                    if count_only:
+                        start[cell + 1] += 1
+                    else:
+                        items[fill[cell]] = b
+                        fill[cell] += 1
+
+
+@_jit
+def ball_max_containing(points, centres, radii, values, lo, h, dims, start, items):
+    """numpy: BallSet.max_containing over the filed balls: the largest value among those
+    that contain each point (|x - c| <= r (1 + 1e-12)), -inf if none, and its index (-1)."""
+    n = len(points)
+    best = np.full(n, -np.inf)
+    arg = np.full(n, -1, np.int64)
+    for i in range(n):
+        x = points[i]
+        idx = 0
+        for a in range(3):
+            f = math.floor((x[a] - lo[a]) / h)
+            if not (f >= 0 and f < dims[a]):
+                idx = -1
+                break
+            idx = idx * dims[a] + int(f)
+        if idx < 0:
+            continue                            # outside every filed ball's bounding box
+        for t in range(start[idx], start[idx + 1]):
+            b = items[t]
+            if not values[b] > best[i]:
+                continue
+            dx, dy, dz = x[0] - centres[b, 0], x[1] - centres[b, 1], x[2] - centres[b, 2]
+            if math.sqrt((dx * dx + dy * dy) + dz * dz) <= radii[b] * (1 + 1e-12):
+                best[i] = values[b]
+                arg[i] = b
+    return best, arg
+
+
+class GridBalls:
+    """:meth:`scoria.psd_opening.BallSet.max_containing` in the compiled kernels: the balls
+    of radius <= ``big`` cells are filed in the cells of a grid that their bounding box
+    meets (cell: twice the median radius), so a query reads one cell; the bigger ones stay in
+    a BallSet (k-d tree classes), and the answer is the larger of the two. The containment
+    test is the k-d path's (|x - c| <= r (1 + 1e-12)), so the values are the same; among
+    balls of equal value another one may be returned."""
+
+    def __init__(self, ballset, big=4.0):
+        from .psd_opening import BallSet
+        c, r, v = ballset.centres, ballset.radii, ballset.values
+        ok = np.zeros(len(r), bool)
+        ok[ballset.index] = True
+        h = 2.0 * float(np.median(r[ok])) if ok.any() else 1.0
+        small = ok & (r <= big * h)
+        self.ids = np.nonzero(small)[0]
+        cc, rr = np.ascontiguousarray(c[self.ids]), np.ascontiguousarray(r[self.ids])
+        if len(rr):
+            self.lo = (cc - rr[:, None]).min(axis=0)
+            hi = (cc + rr[:, None]).max(axis=0)
+        else:
+            self.lo = hi = np.zeros(3)
+        h = max(h, float((hi - self.lo).max()) / 400)          # at most ~400 cells per axis
+        self.h = h
+        self.dims = np.floor((hi - self.lo) / h).astype(np.int64) + 1
+        start = np.zeros(int(np.prod(self.dims)) + 1, np.int64)
+        _fill_ball_grid(cc, rr, self.lo, h, self.dims, start, np.zeros(0, np.int64), True)
+        start = np.cumsum(start)
+        self.items = np.empty(start[-1], np.int64)
+        _fill_ball_grid(cc, rr, self.lo, h, self.dims, start, self.items, False)
+        self.start = start
+        self.cc, self.rr, self.vv = cc, rr, np.ascontiguousarray(v[self.ids])
+        big_ids = np.nonzero(ok & ~small)[0]
+        self.rest = BallSet(c[big_ids], r[big_ids], v[big_ids])
+        self.rest_ids = big_ids
+
+    def max_containing(self, points):
+        pts = np.ascontiguousarray(points, float).reshape(-1, 3)
+        best, arg = ball_max_containing(pts, self.cc, self.rr, self.vv, self.lo, self.h,
+                                        self.dims, self.start, self.items)
+        arg = np.where(arg >= 0, self.ids[np.maximum(arg, 0)], -1)
+        if not len(self.rest_ids):
+            return best, arg
+        b2, a2 = self.rest.max_containing(pts)
+        take = b2 > best
+        best = np.where(take, b2, best)
+        arg = np.where(take, self.rest_ids[np.maximum(a2, 0)], arg)
+        return best, arg

@@ -1049,8 +1049,7 @@ class Opening:
             raise ValueError(f"vertex_method must be 'apollonius' or 'seeds', not {vertex_method!r}")
         seeds = vertex_method == "seeds"
         self.vertex_method = vertex_method
-        #: whether the compiled kernels run (see psd_kernels.enabled)
-        self.fast = psd_kernels.enabled(numba)
+        fast = psd_kernels.enabled(numba)
         self.refine = seeds if refine is None else bool(refine)
         self.skip_through = (not self.refine) if skip_through is None else bool(skip_through)
         #: points whose search for a ball through x was skipped / all points, so far
@@ -1058,7 +1057,9 @@ class Opening:
         self.n_points = 0
         self._count_lock = threading.Lock()
         self.workers = max(1, int(workers))
-        self.solid = SolidDistance(centres, radii, workers=self.workers)
+        self.solid = (psd_kernels.GridSolid if fast else SolidDistance)(centres, radii,
+                                                                        workers=self.workers)
+        self.fast = fast
         if len(self.solid.radii) < 5:
             raise ValueError("the opening needs at least 5 spheres (one Delaunay tetrahedron)")
         self._tri = None
@@ -1086,8 +1087,25 @@ class Opening:
         self.solid.workers = 1
         self.vertex_centres, self.vertex_radii = vc, vr
         self.vertices = BallSet(vc, vr)
+        self._grid_balls = None
+        if self.fast:
+            self._grid_balls = psd_kernels.GridBalls(self.vertices)
         ext = self.solid.centres.max(axis=0) - self.solid.centres.min(axis=0)
         self.cap = float(np.linalg.norm(ext) + 2 * self.solid.r_max) if cap is None else float(cap)
+
+    @property
+    def fast(self):
+        """Whether the compiled kernels run (:mod:`scoria.psd_kernels`; may be switched to
+        compare the paths on one build: False runs the numpy reference path)."""
+        return self._fast
+
+    @fast.setter
+    def fast(self, value):
+        self._fast = psd_kernels.enabled(bool(value))
+        if self._fast and not isinstance(self.solid, psd_kernels.GridSolid):
+            self.solid = psd_kernels.GridSolid.from_solid(self.solid)
+        if isinstance(self.solid, psd_kernels.GridSolid):
+            self.solid.compiled = self._fast
 
     def __getstate__(self):
         state = self.__dict__.copy()
@@ -1140,7 +1158,12 @@ class Opening:
         # the ball centred at x, then the largest vertex ball containing x (A)
         r = rho_x.copy()
         cen = x.copy()
-        a_val, a_arg = self.vertices.max_containing(x)
+        if self.fast:
+            if getattr(self, "_grid_balls", None) is None:      # switched on after the build
+                self._grid_balls = psd_kernels.GridBalls(self.vertices)
+            a_val, a_arg = self._grid_balls.max_containing(x)
+        else:
+            a_val, a_arg = self.vertices.max_containing(x)
         use_a = a_val > r
         r = np.where(use_a, a_val, r)
         cen = np.where(use_a[:, None], self.vertex_centres[np.maximum(a_arg, 0)], cen)
