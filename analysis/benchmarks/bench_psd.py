@@ -22,7 +22,10 @@ with a k-d tree and against the rest of its batch). Then:
 Progress lines with ETA on stderr; the JSON result is written only at the end (atomically):
 Ctrl-C leaves no partial output. Run:
     .venv/bin/python analysis/benchmarks/bench_psd.py [--points N] [--spheres N] [--workers W]
-        [--vertex-method apollonius|seeds] [--compare-skip N] [--no-voxel] [--json OUT.json]
+        [--vertex-method apollonius|seeds] [--compare-skip N] [--no-numba] [--compare-numba N]
+        [--no-voxel] [--json OUT.json]
+With numba installed (pip install .[fast]) the compiled kernels run (``numba`` in the JSON);
+``--no-numba`` runs the numpy path, ``--compare-numba N`` times both on N points.
 """
 import argparse
 import json
@@ -144,34 +147,37 @@ def voxel_comparison(op, C, R, centre, seed, build_share_s):
     return out
 
 
-def skip_comparison(op, pts, dmin, reps=3):
-    """P(x) with and without skipping the ball-through-x search, alternated ``reps`` times on
-    the same points (CPU time ratios, robust to the machine's load only in this form)."""
-    keep = op.skip_through, op.workers
+def alternated(op, pts, dmin, attr, labels, reps=3):
+    """P(x) with ``op.<attr>`` False and True, alternated ``reps`` times on the same points,
+    single-threaded: CPU times (process_time; robust to the machine's load only in this
+    form), their ratios off / on, and how P differs (on - off, in Dmin)."""
+    keep = getattr(op, attr), op.workers
     op.workers = 1
     times = {False: [], True: []}
     P = {}
+    skipped = {}
     try:
         for _ in range(reps):
-            for skip in (False, True):
-                op.skip_through = skip
+            for on in (False, True):
+                setattr(op, attr, on)
                 op.n_skipped = op.n_points = 0
                 t = time.process_time()
-                P[skip] = op.diameters(pts)[0]
-                times[skip].append(time.process_time() - t)
-                if skip:
-                    skipped = op.n_skipped / op.n_points
+                P[on] = op.diameters(pts)[0]
+                times[on].append(time.process_time() - t)
+                skipped[on] = op.n_skipped / op.n_points
     finally:
-        op.skip_through, op.workers = keep
+        setattr(op, attr, keep[0])
+        op.workers = keep[1]
     ratios = [a / b for a, b in zip(times[False], times[True])]
     d = (P[True] - P[False]) / dmin
-    out = {"points": len(pts), "cpu_no_skip_s": times[False], "cpu_skip_s": times[True],
+    out = {"points": len(pts), f"cpu_{labels[0]}_s": times[False], f"cpu_{labels[1]}_s": times[True],
            "speedup": ratios, "skipped_fraction": skipped, "n_lower": int(np.sum(d < -1e-9)),
            "n_higher": int(np.sum(d > 1e-9)), "max_lower_dmin": float(max(0.0, -d.min())),
-           "max_higher_dmin": float(max(0.0, d.max()))}
-    print(f"skip vs no skip on {len(pts)} points: speed-up {min(ratios):.2f}-{max(ratios):.2f} "
-          f"(CPU, alternated x{reps}), {skipped:.1%} skipped, P lower at {out['n_lower']} points "
-          f"(max {out['max_lower_dmin']:.3g} Dmin), higher at {out['n_higher']}", file=sys.stderr)
+           "max_higher_dmin": float(max(0.0, d.max())), "max_abs_diff_dmin": float(np.abs(d).max())}
+    print(f"{labels[1]} vs {labels[0]} on {len(pts)} points: speed-up {min(ratios):.2f}-{max(ratios):.2f} "
+          f"(CPU, alternated x{reps}), skipped {skipped[False]:.1%} / {skipped[True]:.1%}, P lower at "
+          f"{out['n_lower']} points (max {out['max_lower_dmin']:.3g} Dmin), higher at {out['n_higher']}, "
+          f"max |dP| {out['max_abs_diff_dmin']:.3g} Dmin", file=sys.stderr)
     return out
 
 
@@ -187,6 +193,10 @@ def main(argv=None):
                     help="Opening's vertex build (seeds = the previous tetrahedron seeds + walks)")
     ap.add_argument("--compare-skip", type=float, default=0,
                     help="on this many points, time the path with and without the skip, alternated")
+    ap.add_argument("--no-numba", action="store_true",
+                    help="the numpy path even where numba is installed (scoria.psd_kernels)")
+    ap.add_argument("--compare-numba", type=float, default=0,
+                    help="on this many points, time the numpy and the numba path, alternated")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", default=None)
     a = ap.parse_args(argv)
@@ -203,15 +213,21 @@ def main(argv=None):
     regular_simplices(SolidDistance(C, R))
     out["triangulation_s"] = time.monotonic() - t
     t = time.monotonic()
-    op = Opening(C, R, progress_stream=sys.stderr, workers=a.workers, vertex_method=a.vertex_method)
+    op = Opening(C, R, progress_stream=sys.stderr, workers=a.workers, vertex_method=a.vertex_method,
+                 numba=False if a.no_numba else None)
     out["build_s"] = time.monotonic() - t
+    out["numba"] = op.fast
+    if op.fast:
+        import numba
+        out["numba_version"] = numba.__version__
     out["n_vertex_balls"] = len(op.vertex_radii)
     out["build_info"] = op.build_info
     info = op.build_info
     how = (f"{info['n_apollonius']} Apollonius vertices enumerated" if "n_apollonius" in info else
            f"seeds {info['seeds_s']:.1f} s, exploration {info['explore_s']:.1f} s for "
            f"{info['n_explored']} of them")
-    print(f"opening structure: {len(op.vertex_radii)} vertex balls in {out['build_s']:.1f} s "
+    print(f"opening structure ({'numba' if op.fast else 'numpy'} path): {len(op.vertex_radii)} "
+          f"vertex balls in {out['build_s']:.1f} s "
           f"(of which the regular triangulation ~{out['triangulation_s']:.1f} s; {how})",
           file=sys.stderr)
     cmc = Box([0.1 * edge] * 3, [0.9 * edge] * 3)
@@ -238,7 +254,11 @@ def main(argv=None):
           + f"; build + 1e6 points {total_1e6:.1f} s ({how}; target 60 s); peak memory "
           f"{out['peak_memory_gib']:.2f} GiB (target 4)", file=sys.stderr)
     if a.compare_skip:
-        out["skip_comparison"] = skip_comparison(op, pts[:int(a.compare_skip)], 2 * R.min())
+        out["skip_comparison"] = alternated(op, pts[:int(a.compare_skip)], 2 * R.min(), "skip_through",
+                                            ("no_skip", "skip"))
+    if a.compare_numba:
+        out["numba_comparison"] = alternated(op, pts[:int(a.compare_numba)], 2 * R.min(), "fast",
+                                             ("numpy", "numba"))
     if not a.no_voxel:
         out["voxel"] = voxel_comparison(op, C, R, edge / 2, a.seed, out["build_s"] / len(pts))
     out["peak_memory_gib"] = peak_gib()

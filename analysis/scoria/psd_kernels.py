@@ -632,12 +632,12 @@ def grid_rho(points, C, R, lo, h, dims, cell_off, start, items, r_hi):
                                 continue
                             cell = (ia * dims_c[1] + ib) * dims_c[2] + ic
                             for t in range(st[cell], st[cell + 1]):
-                                j = items[t]
-                                dx, dy, dz = x[0] - C[j, 0], x[1] - C[j, 1], x[2] - C[j, 2]
-                                d = math.sqrt((dx * dx + dy * dy) + dz * dz) - R[j]
+                                # C, R in cell order (contiguous reads)
+                                dx, dy, dz = x[0] - C[t, 0], x[1] - C[t, 1], x[2] - C[t, 2]
+                                d = math.sqrt((dx * dx + dy * dy) + dz * dz) - R[t]
                                 if d < b:
                                     b = d
-                                    bj = j
+                                    bj = items[t]
                 if lb == np.inf or (ia0 == 0 and ib0 == 0 and ic0 == 0 and ia1 == dims_c[0] - 1
                                     and ib1 == dims_c[1] - 1 and ic1 == dims_c[2] - 1):
                     break
@@ -679,8 +679,11 @@ class GridSolid(SolidDistance):
     kernels for points near the packing (one cell grid per radius class, searched in rings
     until no cell left can hold a closer sphere; the same exact value, bitwise on the
     benchmark's points, and 2.5x faster there). Points beyond the grids (where the rings
-    would sweep whole grids) and :meth:`nearest` stay with the k-d trees: the grids found
-    the same neighbour sets, but no faster, and with ties (tangent balls) in another order."""
+    would sweep whole grids) and :meth:`nearest` stay with the k-d trees: two grid versions
+    (rings; cells walked in order of their distance bound, later classes bounded by the
+    k-th surface distance found so far) found the same neighbour sets, but were no faster
+    (per class ~3 us per point for 16 neighbours, as the k-d trees), and put ties (tangent
+    balls) in another order."""
 
     def __init__(self, centres, radii, workers=1):
         super().__init__(centres, radii, workers=workers)
@@ -697,6 +700,9 @@ class GridSolid(SolidDistance):
     def _add_grids(self):
         self._grid = _grid_arrays(self.centres, [ids for ids, _, _ in self.classes], per_cell=1.0)
         self._r_hi = np.array([r for _, _, r in self.classes])
+        items = self._grid[5]
+        self._cs = np.ascontiguousarray(self.centres[items])   # in cell order
+        self._rs = np.ascontiguousarray(self.radii[items])
         self._box = (self.centres.min(axis=0) - self.r_max, self.centres.max(axis=0) + self.r_max)
 
     #: False: the k-d tree rho of SolidDistance (the numpy path; see Opening.fast)
@@ -709,7 +715,7 @@ class GridSolid(SolidDistance):
         near = np.all((pts >= self._box[0]) & (pts <= self._box[1]), axis=1)
         if near.all():
             lo, h, dims, off, start, items, _ = self._grid
-            best, arg = grid_rho(pts, self.centres, self.radii, lo, h, dims, off, start, items,
+            best, arg = grid_rho(pts, self._cs, self._rs, lo, h, dims, off, start, items,
                                  self._r_hi)
         else:
             best = np.empty(len(pts))
