@@ -43,7 +43,7 @@ ensure_venv() {
         "$py" -m venv "$VENV"
     fi
     "$VENV/bin/python" -m pip install -q --upgrade pip
-    "$VENV/bin/python" -m pip install -q -e ".[test]"
+    "$VENV/bin/python" -m pip install -q -e ".[test,fast]"
     rm -f "$VENV"/.installed-*
     touch "$stamp"
 }
