@@ -192,6 +192,9 @@ def test_grid_queries_agree_with_the_k_d_trees():
     rng = np.random.default_rng(2)
     x = np.concatenate([rng.uniform(-40, 115, (3000, 3)), rng.uniform(20, 55, (3000, 3))])
     assert np.array_equal(kd.rho(x), grid.rho(x))
+    grid.compiled_nearest = True                   # as in the point loop
+    for k in (16, 32, 96):
+        assert np.array_equal(kd.nearest(x, k), grid.nearest(x, k)), k
     op = Opening(c, r, numba=False)
     balls = op.vertices
     gb = psd_kernels.GridBalls(balls)

@@ -600,6 +600,105 @@ def _home_cell(x, lo, h, dims, i0):
         i0[a] = min(max(i, 0), dims[a] - 1)
 
 
+#: Chebyshev reach (cells) of the sorted cell walk of the k-nearest search
+KNN_REACH = 5
+
+
+def _sorted_offsets(reach=KNN_REACH):
+    """Cell offsets within ``reach`` (m, 3) and the lower bound (in cells) of the distance
+    between a point of cell 0 and any point of each, ascending."""
+    r = np.arange(-reach, reach + 1)
+    off = np.stack(np.meshgrid(r, r, r, indexing="ij"), -1).reshape(-1, 3)
+    lb = np.sqrt((np.maximum(np.abs(off) - 1, 0) ** 2).sum(axis=1).astype(float))
+    order = np.argsort(lb, kind="stable")
+    return np.ascontiguousarray(off[order]), lb[order]
+
+
+@_jit
+def _insert_sorted(vals, ids, n, cap, v, j):
+    """Insert (v, j) into the ascending vals / ids holding n of at most cap entries (after
+    equal values: stable), dropping the largest when full; returns the new count."""
+    if n < cap:
+        p = n
+        n += 1
+    elif v < vals[cap - 1]:
+        p = cap - 1
+    else:
+        return n
+    while p > 0 and vals[p - 1] > v:
+        vals[p] = vals[p - 1]
+        ids[p] = ids[p - 1]
+        p -= 1
+    vals[p] = v
+    ids[p] = j
+    return n
+
+
+@_jit
+def grid_nearest(points, k, Cs, Rs, lo, h, dims, cell_off, start, items, n_cls, r_hi, off,
+                 off_lb, out, ok):
+    """numpy: SolidDistance.nearest into out (n, k'): of the min(k, n_c) nearest centres of
+    every class, the k' = min(k, sum) smallest surface distances, ascending (ties by class,
+    then centre distance). Per class, the cells are walked in order of their distance bound
+    (offsets ``off``, bounds ``off_lb`` in cells) until no cell left can hold a closer
+    centre; after the first class, a class is searched only up to U + r_hi (U: the k'-th
+    smallest surface distance so far, an upper bound of the answer's k'-th), as its members
+    beyond cannot be in the answer. Cs, Rs: centres and radii in cell order (items: their
+    ids). ok[i] = False where x is outside a class's grid or the walk ran out of offsets
+    (the caller asks the k-d trees there)."""
+    n = len(points)
+    n_c = len(h)
+    kout = out.shape[1]
+    bd = np.empty(k)
+    bj = np.empty(k, np.int64)
+    td = np.empty(kout)
+    tj = np.empty(kout, np.int64)
+    i0 = np.empty(3, np.int64)
+    for i in range(n):
+        x = points[i]
+        ok[i] = True
+        nt = 0
+        U = np.inf
+        for c in range(n_c):
+            kk = min(k, n_cls[c])
+            st = start[cell_off[c]:cell_off[c + 1] + 1]
+            limit = U + r_hi[c]
+            for a in range(3):
+                f = math.floor((x[a] - lo[c, a]) / h[c])
+                if not (f >= 0 and f < dims[c, a]):
+                    ok[i] = False
+                    break
+                i0[a] = int(f)
+            if not ok[i]:
+                break
+            nf = 0
+            complete = False
+            for t in range(len(off_lb)):
+                bound = limit if nf < kk else min(limit, bd[kk - 1])
+                if off_lb[t] * h[c] - 1e-9 * h[c] > bound:
+                    complete = True
+                    break
+                ia, ib, ic = i0[0] + off[t, 0], i0[1] + off[t, 1], i0[2] + off[t, 2]
+                if ia < 0 or ib < 0 or ic < 0 or ia >= dims[c, 0] or ib >= dims[c, 1] or ic >= dims[c, 2]:
+                    continue
+                cell = (ia * dims[c, 1] + ib) * dims[c, 2] + ic
+                for q in range(st[cell], st[cell + 1]):
+                    dx, dy, dz = x[0] - Cs[q, 0], x[1] - Cs[q, 1], x[2] - Cs[q, 2]
+                    nf = _insert_sorted(bd, bj, nf, kk, math.sqrt((dx * dx + dy * dy) + dz * dz), q)
+            if not complete:
+                bound = limit if nf < kk else min(limit, bd[kk - 1])
+                if not (off_lb[-1] + 1) * h[c] - 1e-9 * h[c] > bound:
+                    ok[i] = False                      # beyond the walk's reach
+                    break
+            for q in range(nf):                        # running k' smallest surface distances
+                nt = _insert_sorted(td, tj, nt, kout, bd[q] - Rs[bj[q]], items[bj[q]])
+            if nt == kout:
+                U = td[kout - 1]
+        if ok[i]:
+            for q in range(kout):
+                out[i, q] = tj[q]
+
+
 @_jit
 def grid_rho(points, C, R, lo, h, dims, cell_off, start, items, r_hi):
     """numpy: SolidDistance.rho (exact min_i |x - c_i| - r_i) and the nearest sphere."""
@@ -679,11 +778,12 @@ class GridSolid(SolidDistance):
     kernels for points near the packing (one cell grid per radius class, searched in rings
     until no cell left can hold a closer sphere; the same exact value, bitwise on the
     benchmark's points, and 2.5x faster there). Points beyond the grids (where the rings
-    would sweep whole grids) and :meth:`nearest` stay with the k-d trees: two grid versions
-    (rings; cells walked in order of their distance bound, later classes bounded by the
-    k-th surface distance found so far) found the same neighbour sets, but were no faster
-    (per class ~3 us per point for 16 neighbours, as the k-d trees), and put ties (tangent
-    balls) in another order."""
+    would sweep whole grids) stay with the k-d trees. :meth:`nearest` (the point loop only,
+    see ``compiled_nearest``) walks per class the cells in order of their distance bound,
+    bounds every class after the first by the k-th surface distance found so far and merges
+    into a running top k: the k-d trees' neighbours, in their order (on 2x10^4 benchmark
+    points), 1.7x faster for 16, 2.7x for 32. Earlier grid versions without the bound and
+    the running merge were no faster than the k-d trees."""
 
     def __init__(self, centres, radii, workers=1):
         super().__init__(centres, radii, workers=workers)
@@ -703,10 +803,32 @@ class GridSolid(SolidDistance):
         items = self._grid[5]
         self._cs = np.ascontiguousarray(self.centres[items])   # in cell order
         self._rs = np.ascontiguousarray(self.radii[items])
+        self._knn_grid = _grid_arrays(self.centres, [ids for ids, _, _ in self.classes], per_cell=2.0)
+        self._knn_cs = np.ascontiguousarray(self.centres[self._knn_grid[5]])
+        self._knn_rs = np.ascontiguousarray(self.radii[self._knn_grid[5]])
+        self._off = _sorted_offsets()
         self._box = (self.centres.min(axis=0) - self.r_max, self.centres.max(axis=0) + self.r_max)
 
     #: False: the k-d tree rho of SolidDistance (the numpy path; see Opening.fast)
     compiled = True
+
+    #: the compiled nearest() is used only when this is True (Opening sets it after its
+    #: build, so the build's neighbours, whose ties order the enumeration, stay the k-d trees')
+    compiled_nearest = False
+
+    def nearest(self, points, k):
+        if not (self.compiled and self.compiled_nearest):
+            return super().nearest(points, k)
+        pts = np.ascontiguousarray(points, dtype=float).reshape(-1, 3)
+        lo, h, dims, off, start, items, n_cls = self._knn_grid
+        kout = min(int(k), int(np.minimum(n_cls, int(k)).sum()))
+        out = np.empty((len(pts), kout), np.int64)
+        ok = np.empty(len(pts), np.bool_)
+        grid_nearest(pts, int(k), self._knn_cs, self._knn_rs, lo, h, dims, off, start, items,
+                     n_cls, self._r_hi, self._off[0], self._off[1], out, ok)
+        if not ok.all():                                 # outside a grid, or far: k-d trees
+            out[~ok] = super().nearest(pts[~ok], k)
+        return out
 
     def rho(self, points, return_index=False):
         if not self.compiled:

@@ -1090,6 +1090,10 @@ class Opening:
                 self.build_info.update(explore_s=time.monotonic() - t0, n_explored=len(nr))
         # the point loop parallelises over chunks instead of inside each query
         self.solid.workers = 1
+        if isinstance(self.solid, psd_kernels.GridSolid):
+            # the compiled k nearest for the point loop (the build kept the k-d trees': its
+            # tied neighbours order the enumeration, so it stays bitwise the numpy build)
+            self.solid.compiled_nearest = True
         self.vertex_centres, self.vertex_radii = vc, vr
         self.vertices = BallSet(vc, vr)
         self._grid_balls = None
@@ -1109,6 +1113,7 @@ class Opening:
         self._fast = psd_kernels.enabled(bool(value))
         if self._fast and not isinstance(self.solid, psd_kernels.GridSolid):
             self.solid = psd_kernels.GridSolid.from_solid(self.solid)
+            self.solid.compiled_nearest = True
         if isinstance(self.solid, psd_kernels.GridSolid):
             self.solid.compiled = self._fast
 
