@@ -11,8 +11,9 @@ compute the same thing point by point (one loop per point instead of arrays over
 * the swap step of the Apollonius enumeration (:func:`swap_balls`);
 * the exact distance to the solid rho near the packing (:class:`GridSolid`: cell grids per
   radius class instead of k-d trees; the same value bitwise) and the vertex-ball
-  containment query (:class:`GridBalls`: one grid cell per query).
-The k nearest spheres stay with scipy's k-d trees (a grid version was no faster).
+  containment query (:class:`GridBalls`: one grid cell per query);
+* the k nearest spheres of the point loop (:meth:`GridSolid.nearest`, the k-d trees'
+  neighbours in their order); the build's stay with scipy's k-d trees (not faster there).
 
 Same formulas, same order of candidates, same tolerances, and the same rounding where it
 decides anything: the sums are taken in numpy's einsum order and the H of the candidates

@@ -76,10 +76,11 @@ vertex (a vertex whose neighbours' 4th sphere is not among the 12
 nearest would stop it; measured on 5x10^4 benchmark points: 24 points higher than the seeds +
 exploration + refinement build, by up to 0.52 Dmin, 1 lower by 0.025 Dmin).
 Compiled path: with numba installed (extra ``fast``) the search for the ball through x,
-its certificate, the skip test, the enumeration's swap step, rho near the packing and the
-vertex-ball containment run in :mod:`scoria.psd_kernels` (same algorithm and tolerances,
-rounded as numpy rounds; ``Opening(numba=False)`` or ``SCORIA_NO_NUMBA=1``: this numpy code,
-the reference). The k nearest spheres are scipy's k-d tree queries on both paths.
+its certificate, the skip test, the enumeration's swap step, rho near the packing, the
+vertex-ball containment and the point loop's k nearest spheres run in
+:mod:`scoria.psd_kernels` (same algorithm, neighbours and tolerances, rounded as numpy
+rounds; ``Opening(numba=False)`` or ``SCORIA_NO_NUMBA=1``: this numpy code, the reference).
+The build's k nearest spheres are scipy's k-d tree queries on both paths.
 The tests check against brute force over fine grids of candidate centres
 (simple cubic lattice, random polydisperse packings), certified balls through x over 2,000
 directions (radius ratio 22), the analytic FCC hole sizes and a voxel method.
