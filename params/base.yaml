@@ -28,7 +28,8 @@ numerics:
   density_scaling: 1.0       # time-saving device: grain mass and weight x s (= kn / s); dt x sqrt(s)
   unload_steps: 0            # > 0: after a scaled deposit, halve s every this many steps down to 1, settle again
   unload_release_steps: 1000 # side walls frictionless for this many steps after each halving (the elastic
-                             # rebound); with friction all along they hold the packing like a cork (docs/specimen.md)
+                             # rebound, >= ~4 column periods: quick and paper set more); with friction all
+                             # along they hold the packing like a cork (docs/specimen.md)
   unload_release_floor: false # true: the floor too (it set grains spinning and creeping without rolling resistance)
   # final settling at the real density (after the unloading; unscaled runs get it too), docs/specimen.md:
   final_dt_safety: 0.3       # dt = this * PWaveTimeStep: at the real density 0.6 PW grew unstable (quick GSD)

@@ -12,10 +12,12 @@ specimen:
 numerics:
   density_scaling: 80.0
   unload_steps: 5000         # then unload to the real density (see smoke.yaml)
-  # frictionless walls while the packing rebounds from each halving: the rebound lasts a few periods
-  # of the grain column, 4 H / (d sqrt(kn / m)) ~ 1,650 steps here by the estimate in docs/specimen.md
-  # (smoke ~180, quick ~660; base.yaml's 1000 covers those); not validated by a paper-size run
-  unload_release_steps: 2500
+  # frictionless walls while the packing rebounds from each halving, for >= ~4 periods of the grain
+  # column, 4 H / (d sqrt(kn / m)) ~ 1,650 steps here by the estimate in docs/specimen.md (smoke ~180
+  # with base.yaml's 1000; quick ~660 with 2,500: 1.5 periods left quick's N_c 1.35 % low): 4 periods
+  # exceed a halving, so the whole halving is released (smoke: +0.6 % N_c, within its scatter); not
+  # validated by a paper-size run
+  unload_release_steps: 5000
   dt_safety: 0.6             # as validated with the device in the study
 run:
   checkpoint_interval_s: 600.0

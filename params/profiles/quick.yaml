@@ -15,6 +15,10 @@ numerics:
   # (dt 0.3 PW, rattler quench): without those the real-density settling did not converge here
   # (kinetic energy held by ~60 bouncing caged fines, dt 0.6 PW unstable).
   unload_steps: 5000
+  # side walls frictionless for the first 2,500 steps of each halving, ~4 periods of the grain column
+  # (estimate ~660 steps, docs/specimen.md): with base.yaml's 1000 (1.5 periods) the same seed gave
+  # N_c 2.827 against the unscaled reference's 2.865 (-1.35 %); with 2500, 2.872 (+0.2 %)
+  unload_release_steps: 2500
   dt_safety: 0.6             # deposit and unloading, as validated with the device in the study
 equilibrium:
   max_steps: 2000000
