@@ -35,7 +35,7 @@ ensure_venv() {
     if [ -x "$VENV/bin/python" ] && [ -f "$stamp" ]; then return; fi
     local py
     py=$(command -v python3)
-    say "creating the analysis venv in .venv with $py and installing scoria (pip install -e .[test])"
+    say "creating the analysis venv in .venv with $py and installing scoria (pip install -e .[test,fast]; fast = numba, the compiled PSD kernels)"
     if ! "$py" -m venv "$VENV" 2>/dev/null; then
         say "python3 has no venv module: installing python3-venv with apt-get"
         as_root apt-get update -qq
