@@ -20,16 +20,6 @@ from . import params as P
 from .equilibrium import load_checkpoint
 
 
-def _differing_keys(a, b, prefix=""):
-    """Dotted keys whose values differ between two plain params trees."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        out = []
-        for k in sorted(set(a) | set(b), key=str):
-            out += _differing_keys(a.get(k), b.get(k), f"{prefix}{k}.")
-        return out
-    return [] if a == b else [prefix.rstrip(".")]
-
-
 def exit_if_exported(params, out_dir, label):
     """Exit 0 when OUT_DIR already holds an export made with exactly these resolved params.
 
@@ -50,7 +40,11 @@ def exit_if_exported(params, out_dir, label):
         print(f"[{label}] {out_dir} was already exported with these params: nothing to do "
               "(change a param or remove the folder to run it again)", flush=True)
         sys.exit(0)
-    keys = _differing_keys(old, new) if isinstance(old, dict) else ["(unreadable meta.yaml)"]
+    if isinstance(old, dict):
+        flat_old, flat_new = P._flatten(old), P._flatten(new)    # the params' dotted keys
+        keys = sorted(k for k in set(flat_old) | set(flat_new) if flat_old.get(k) != flat_new.get(k))
+    else:
+        keys = ["(unreadable meta.yaml)"]
     print(f"[{label}] {out_dir} was exported with other params (differs in: "
           f"{', '.join(keys[:8])}{' ...' if len(keys) > 8 else ''}): running again; the old export "
           "is replaced when the new one is complete", flush=True)
