@@ -78,6 +78,44 @@ def skeleton_kinetic_energy():
     return total
 
 
+def kinetic_energy_holders(n=3):
+    """The ``n`` grains carrying the most kinetic energy, as one-line descriptions: id, radius,
+    energy share (translation / rotation), real contacts and the kind of motion: 'free flight' (no
+    contact), 'translation', 'twist about its contact normal' (spin along the normal of a contact,
+    which with twisting resistance off nothing opposes), 'rolling' (spin across the normals).
+    Used in the NotSettled message so that a run that hits the hard limit explains itself."""
+    rows, total = [], 0.0
+    for b in O.bodies:
+        if b is None or not b.dynamic or b.isClumpMember:
+            continue
+        if not (b.isClump or isinstance(b.shape, Sphere)):
+            continue
+        v, w, inertia = b.state.vel, b.state.angVel, b.state.inertia
+        et = 0.5 * b.state.mass * v.squaredNorm()
+        er = 0.5 * (inertia[0] * w[0] ** 2 + inertia[1] * w[1] ** 2 + inertia[2] * w[2] ** 2)
+        total += et + er
+        rows.append((et + er, et, er, b))
+    rows.sort(key=lambda r: -r[0])
+    out = []
+    for e, et, er, b in rows[:n]:
+        real = [i for i in b.intrs() if i.isReal]
+        w = b.state.angVel
+        if not real:
+            kind = "free flight"
+        elif et >= er:
+            kind = "translation"
+        else:
+            wn = max(abs(float(w.dot(i.geom.normal))) for i in real)
+            kind = ("twist about its contact normal" if wn * wn > 0.5 * w.squaredNorm()
+                    else "rolling")
+        others = sorted((i.id2 if i.id1 == b.id else i.id1) for i in real)
+        radius = getattr(b.shape, "radius", float("nan"))
+        out.append(f"grain {b.id} (R {radius * 1e3:.3g} mm) {100 * e / total if total > 0 else 0:.0f} % "
+                   f"of Ek ({100 * et / e if e > 0 else 0:.0f} % translation), {len(real)} contacts "
+                   f"{others}, |v| {b.state.vel.norm():.3g} m/s, |w| {w.norm():.3g} rad/s: {kind}")
+    return out
+
+
 def reference_energy(d_min, g=9.81):
     """sum over dynamic grains of m g Dmin (J); clump members count through their clump."""
     mass = sum(b.state.mass for b in O.bodies
@@ -189,7 +227,8 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
                              f"{O.time:.4g} s simulated; limits {eq['max_steps']} steps, "
                              f"{eq['max_simulated_time']} s): unbalanced force {uf:.3g} "
                              f"(max {eq['unbalanced_force_max']}), kinetic energy ratio {ke:.3g} "
-                             f"(max {eq['kinetic_energy_ratio_max']}); nothing exported")
+                             f"(max {eq['kinetic_energy_ratio_max']}); nothing exported. Most kinetic "
+                             f"energy: " + "; ".join(kinetic_energy_holders()))
         now = time.time()
         if now - t_progress >= run["progress_interval_s"]:
             t_progress = now
@@ -228,6 +267,51 @@ def _eta(history, step_rate, eq):
 RATTLER_QUENCH = "_scoria_rattler_quench"
 
 
+def _remove_sole_contact_twist(b, real):
+    """Remove the spin of grain ``b`` about the normal of its only contact (``real``: its real
+    interactions). A point contact transmits nothing from that spin (w x n = 0 at the contact
+    point), so while the grain has one contact its removal changes no force; without a twist law
+    nothing else would ever stop it. Measured: grains spinning at 10-14 rad/s on the floor held
+    96 % of the kinetic energy of smoke runs without rolling resistance (seed 14: Ek ratio 1.4e-5
+    for 150,000 steps at unbalanced force 1e-11, exit 3; issue 19, docs/specimen.md)."""
+    if len(real) == 1:
+        n = real[0].geom.normal
+        b.state.angVel = b.state.angVel - n * float(b.state.angVel.dot(n))
+
+
+TWIST_QUENCH = "_scoria_twist_quench"
+
+
+def _twist_quench(grains):
+    for b in grains:
+        _remove_sole_contact_twist(b, [i for i in b.intrs() if i.isReal])
+
+
+def twist_is_unresisted():
+    """True when the grains' contacts have no moment law (the bare contact, cohesion or wall
+    friction without rolling/twisting resistance): nothing opposes a spin about a contact normal."""
+    mats = {b.material.id: b.material for b in O.bodies
+            if b is not None and b.dynamic and isinstance(b.shape, Sphere) and b.material is not None}
+    return any(not getattr(m, "momentRotationLaw", False) for m in mats.values())
+
+
+def install_twist_quench(params):
+    """Deposit and unloading: every numerics.rattler_quench_every steps, a grain with a single
+    contact loses its spin about that contact's normal (``_remove_sole_contact_twist``), but only
+    when no twist law exists (``twist_is_unresisted``); with a moment law the twist spring and the
+    local damping stop it. Idempotent (a resumed run re-installs it); the final stage's rattler
+    quench does the same and more, and replaces it."""
+    import __main__
+    from yade.wrapper import PyRunner
+    every = int(params["numerics"]["rattler_quench_every"])
+    engines = [e for e in O.engines if getattr(e, "label", "") != TWIST_QUENCH]
+    if every > 0 and twist_is_unresisted():
+        grains = [b for b in O.bodies if b is not None and b.dynamic and isinstance(b.shape, Sphere)]
+        setattr(__main__, TWIST_QUENCH, lambda: _twist_quench(grains))
+        engines.append(PyRunner(command=TWIST_QUENCH + "()", iterPeriod=every, label=TWIST_QUENCH))
+    O.engines = engines
+
+
 def _rattler_quench(grains, gravity):
     """Rattler quench: a grain with no contact at all (a caged fine in flight) loses the upward
     part of its velocity; its sideways velocity and spin are kept. So a bounce in a cage ends at
@@ -247,13 +331,7 @@ def _rattler_quench(grains, gravity):
     down = gravity / gn
     for b in grains:
         real = [i for i in b.intrs() if i.isReal]
-        if len(real) == 1:
-            # Twist on a single contact: twisting resistance is off, so a grain spinning about its
-            # only contact's normal (e.g. on the floor) never stops, yet the spin moves nothing
-            # (the contact point stays). Measured: grains spinning at 13-14 rad/s on the floor
-            # kept a smoke run without rolling resistance from ever meeting the criterion.
-            n = real[0].geom.normal
-            b.state.angVel = b.state.angVel - n * float(b.state.angVel.dot(n))
+        _remove_sole_contact_twist(b, real)
         if real or O.forces.f(b.id).squaredNorm() > 0.0:
             continue
         v_down = float(b.state.vel.dot(down))
@@ -269,8 +347,10 @@ def set_wall_friction(mu_wall, mu_f, keep=()):
     must not share a material with the others). Idempotent."""
     from yade import Vector3
     from .builder import copy_material
+    # walls = everything that is neither a grain nor a clump (a clump body is no Sphere and has
+    # no material: counted as a wall it crashed the clumps effect at the unloading, issue 19)
     walls = {b.id for b in O.bodies if b is not None and not isinstance(b.shape, Sphere)
-             and b.id not in keep}
+             and not b.isClump and b.id not in keep}
     for k in keep:                  # a kept body gets its own copy of a shared wall material
         if any(O.bodies[i].material.id == O.bodies[k].material.id for i in walls):
             clone = copy_material(O.bodies[k].material)
@@ -303,7 +383,7 @@ def enter_final_stage(params):
             gravity = e.gravity
     grains = [b for b in O.bodies if b is not None and b.dynamic and isinstance(b.shape, Sphere)]
     setattr(__main__, RATTLER_QUENCH, lambda: _rattler_quench(grains, gravity))
-    engines = [e for e in O.engines if getattr(e, "label", "") != RATTLER_QUENCH]
+    engines = [e for e in O.engines if getattr(e, "label", "") not in (RATTLER_QUENCH, TWIST_QUENCH)]
     every = int(nm["rattler_quench_every"])
     if every > 0:
         engines.append(PyRunner(command=RATTLER_QUENCH + "()", iterPeriod=every, label=RATTLER_QUENCH))
@@ -334,6 +414,8 @@ def settle(params, state, ckpt, label="specimen"):
     s = params["numerics"]["density_scaling"]
     per_stage = int(params["numerics"]["unload_steps"])
     state.setdefault("stage", "deposit")
+    if state["stage"] in ("deposit", "unload"):
+        install_twist_quench(params)
     if state["stage"] == "deposit":
         deposit_params = params
         if s <= 1.0:
