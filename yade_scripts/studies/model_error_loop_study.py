@@ -215,12 +215,47 @@ def run_loop(work, profile="smoke", progress=True, **overrides):
     return {"summary": summary, "first": first, "second": second, "diag": diag, "hist": hist}
 
 
+SEED_KEYS = ("model_seeds", "data_seeds", "control_seeds", "plan_seeds")
+
+
+def shifted_seeds(offset):
+    """DEFAULTS' seed lists, every seed + ``offset``: another seed set for the same loop (the
+    robustness study of tests/test_hidden_effect_yade.py; another CPU follows other trajectories,
+    which another seed set stands in for)."""
+    return {k: [s + offset for s in DEFAULTS[k]] for k in SEED_KEYS}
+
+
+def robustness_row(res):
+    """The quantities tests/test_hidden_effect_yade.py asserts, from one loop's result."""
+    d = res["diag"]
+    top = d["hidden"]["candidates"][0]
+    row = {"baseline_chi2_per_dof": res["first"]["chi2_per_dof"], "baseline_fails": res["first"]["fails"],
+           "hidden_verdict": d["hidden"]["verdict"], "hidden_top": top["candidate"],
+           "hidden_strength": top["strength"], "hidden_interval_95": top.get("interval_95"),
+           "null_verdict": d["null"]["verdict"], "outside_verdict": d["outside"]["verdict"]}
+    if "second" in res:
+        row["fixed_chi2_per_dof"] = res["second"]["chi2_per_dof"]
+    return row
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--profile", default="quick")
     ap.add_argument("--out", default=None, help="work folder (default runs/model_error_loop_<profile>)")
+    ap.add_argument("--seed-offsets", default=None, metavar="K1,K2,...",
+                    help="run the loop once per offset (every seed + K) into OUT/offset-K and print the "
+                         "tested quantities of each: the robustness study of the hidden-effect test")
     a = ap.parse_args()
     work = os.path.abspath(a.out or os.path.join(ROOT, "runs", f"model_error_loop_{a.profile}"))
+    if a.seed_offsets:
+        rows = {}
+        for k in [int(x) for x in a.seed_offsets.split(",")]:
+            res = run_loop(os.path.join(work, f"offset-{k}"), a.profile, **shifted_seeds(k))
+            rows[k] = robustness_row(res)
+            print(f"offset {k}: {json.dumps(rows[k])}", flush=True)
+        with open(os.path.join(work, "robustness.json"), "w") as fh:
+            json.dump(rows, fh, indent=1)
+        return 0
     res = run_loop(work, a.profile)
     s = res["summary"]
     for key, text in s["text"].items():
