@@ -77,7 +77,9 @@ def test_cli_writes_contract_json(tmp_path, capsys):
     assert main(["repose", str(run)]) == 0
     out = capsys.readouterr().out
     assert "deg" in out and "mm" in out and "95 %" in out
-    data = json.loads((run / "analysis" / "analysis.json").read_text())
+    # its own default folder: RUN/analysis belongs to `scoria analyze` (issue 12)
+    assert not (run / "analysis").exists()
+    data = json.loads((run / "repose" / "analysis.json").read_text())
     for key in ("angle_of_repose_deg", "angle_of_repose_ci95", "angle_of_repose_methods",
                 "heap_height", "heap_base_diameter", "sectors"):
         assert key in data

@@ -1,11 +1,24 @@
 """Write outputs atomically: to a temporary name in the same folder, then rename.
 
-A killed or failing run therefore never leaves a half-written file behind.
+A killed or failing run therefore never leaves a half-written file behind. The file gets the
+permissions a plain ``open()`` would give (the user's umask), not mkstemp's private 0600.
 """
 import contextlib
 import json
 import os
 import tempfile
+
+
+def current_umask():
+    """The process umask (read by setting it and restoring it at once)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def apply_umask(path, folder=False):
+    """Give ``path`` the mode a new file (0666) or folder (0777) gets under the user's umask."""
+    os.chmod(path, (0o777 if folder else 0o666) & ~current_umask())
 
 
 @contextlib.contextmanager
@@ -22,6 +35,7 @@ def atomic_path(path):
     os.close(fd)
     try:
         yield tmp
+        apply_umask(tmp)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

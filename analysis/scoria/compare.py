@@ -32,8 +32,10 @@ from .measurements import CURVES, SCALARS, key_label, observable_key, simulated_
 P_FAIL = 0.01
 #: |r| above which a curve point counts as misfit when localising.
 R_LOCAL = 2.0
-#: Where a run folder's analysis JSON files are looked for (merged in this order).
-ANALYSIS_FILES = ("analysis/analysis.json", "analysis.json", "analysis/repose.json", "repose.json")
+#: Where a run folder's analysis JSON files are looked for (merged in this order):
+#: ``scoria analyze`` writes analysis/, ``scoria repose`` repose/ (analysis/ before it had its own).
+ANALYSIS_FILES = ("analysis/analysis.json", "analysis.json", "analysis/repose.json", "repose.json",
+                  "repose/analysis.json")
 
 
 def p_value(chi2, dof):
@@ -58,9 +60,39 @@ def _read_json(path):
             doc = json.load(fh)
     except json.JSONDecodeError as exc:
         raise ScoriaInputError(f"{path}: line {exc.lineno}: not valid JSON ({exc.msg})")
+    except UnicodeDecodeError:
+        raise ScoriaInputError(f"{path}: not a text file (expected an analysis JSON)") from None
     if not isinstance(doc, dict):
         raise ScoriaInputError(f"{path}: must be a JSON object")
+    _check_observables(doc, path)
     return doc
+
+
+def _finite_number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _check_observables(doc, path):
+    """The observables of an analysis JSON must be finite numbers (null = not measured).
+
+    JSON written by scoria has no NaN (it writes null); a NaN or Infinity, a string or a
+    curve of unequal lengths was put there by hand and would give a wrong chi^2.
+    """
+    for key in SCALARS:
+        v = doc.get(key)
+        if v is not None and not _finite_number(v):
+            raise ScoriaInputError(f"{path}: field '{key}': {v!r} is not a finite number")
+    for key, (xk, yk, _, _) in CURVES.items():
+        c = doc.get(key)
+        if not isinstance(c, dict) or c.get(xk) is None or c.get(yk) is None:
+            continue
+        x, y = c[xk], c[yk]
+        for name, arr in ((xk, x), (yk, y)):
+            # null is what scoria writes for a point it could not measure; NaN, inf or text is not
+            if not isinstance(arr, list) or not all(v is None or _finite_number(v) for v in arr):
+                raise ScoriaInputError(f"{path}: field '{key}.{name}' must be a list of finite numbers")
+        if len(x) != len(y):
+            raise ScoriaInputError(f"{path}: field '{key}': {len(x)} {xk} but {len(y)} {yk}")
 
 
 def load_run(run_dir):
@@ -68,7 +100,7 @@ def load_run(run_dir):
     ``effects``, ``params``, ``values`` {name: scalar or (x, y)}, ``sigmas`` {name: MC sigma},
     ``extra`` {other numeric analysis fields}.
 
-    Reads ``meta.yaml`` and the analysis JSON (``analysis/analysis.json``, ``analysis/repose.json``;
+    Reads ``meta.yaml`` and the analysis JSON (``analysis/analysis.json``, ``repose/analysis.json``;
     see ``ANALYSIS_FILES``) written by ``scoria analyze`` / ``scoria repose``.
     """
     meta_path = os.path.join(run_dir, "meta.yaml")

@@ -69,6 +69,19 @@ LIBRARY = {
 }
 
 
+#: Ranges of the numeric parameters of the library's effects, as ``yade_scripts/effects/<name>.py``
+#: declare them (PARAMS "range"; tests/test_bad_inputs_analysis.py keeps the two in step): a
+#: candidate strength outside is refused before a plan is written (the launcher would refuse the
+#: table row after the other runs had started).
+PARAM_RANGES = {
+    "rolling_resistance": {"mu_r": (0.0, 1.5)},
+    "twisting_resistance": {"eta_twist": (0.0, 1.5), "alpha_ktw": (0.1, 10.0)},
+    "cohesion": {"strength": (0.0, 2.0e4)},
+    "wall_friction": {"mu_w": (0.0, 1.0)},
+    "clumps": {"sphericity": (0.72, 1.0)},
+}
+
+
 def neutral_strength(effect, param, base_effects, base_params):
     """Strength of ``effect.param`` at which the baseline is unchanged: the baseline's own value if
     it has the effect, else the LIBRARY neutral (a number or a dotted params key), else 0."""
@@ -547,25 +560,43 @@ def parse_candidate(text):
     ('cohesion', 'strength', [300.0, 600.0])
     """
     from .errors import ScoriaInputError
+    import re
     head, eq, vals = text.partition("=")
     name, _, param = head.partition(".")
+    if not re.fullmatch(r"[A-Za-z_]\w*", name) or (param and not re.fullmatch(r"[A-Za-z_]\w*", param)):
+        raise ScoriaInputError(f"--candidate {text}: expected NAME or NAME.PARAM=v1,v2 with plain "
+                               "names (letters, digits, _)")
     lib = LIBRARY.get(name)
     if not param:
         if lib is None:
             raise ScoriaInputError(f"--candidate {text}: '{name}' is not in the library "
                                    f"({', '.join(LIBRARY)}); give NAME.PARAM=v1,v2")
         param = lib[0]
+    known = PARAM_RANGES.get(name)
+    if known is not None and param not in known:
+        raise ScoriaInputError(f"--candidate {text}: '{param}' is not a numeric parameter of {name} "
+                               f"(known: {', '.join(known)})")
     if eq:
         try:
             strengths = [float(v) for v in vals.split(",") if v.strip()]
         except ValueError:
             raise ScoriaInputError(f"--candidate {text}: strengths must be numbers, e.g. {name}.{param}=1,2")
+        if not all(math.isfinite(v) for v in strengths):
+            raise ScoriaInputError(f"--candidate {text}: strengths must be finite numbers (no nan, inf)")
     elif lib is not None and param == lib[0]:
         strengths = [float(v) for v in lib[2]]
     else:
         raise ScoriaInputError(f"--candidate {text}: give the strengths, e.g. {name}.{param}=1,2")
     if len(strengths) < 2:
         raise ScoriaInputError(f"--candidate {text}: at least two strengths are needed for a fingerprint")
+    if known is not None:
+        lo, hi = known[param]
+        bad = [v for v in strengths if not lo <= v <= hi]
+        if bad:
+            raise ScoriaInputError(f"--candidate {text}: {name}.{param} = {bad[0]:g} is outside the "
+                                   f"effect's range [{lo:g}, {hi:g}]")
+    if len(set(strengths)) < 2:
+        raise ScoriaInputError(f"--candidate {text}: the strengths must differ (a fingerprint needs two)")
     return name, param, strengths
 
 

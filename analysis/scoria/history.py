@@ -26,6 +26,9 @@ def load_history(path):
             lines = fh.readlines()
     except OSError as exc:
         raise ScoriaInputError(f"{path}: cannot read the history file ({exc.strerror})")
+    except UnicodeDecodeError:
+        raise ScoriaInputError(f"{path}: not a text file (a history is JSON lines written by "
+                               "'scoria compare')") from None
     records = []
     for i, line in enumerate(lines, 1):
         if not line.strip():
@@ -34,15 +37,29 @@ def load_history(path):
             rec = json.loads(line)
         except json.JSONDecodeError as exc:
             raise ScoriaInputError(f"{path}: line {i}: not a JSON record ({exc.msg})")
+        if not isinstance(rec, dict):
+            raise ScoriaInputError(f"{path}: line {i}: a record must be a JSON object")
         for field in ("chi2_per_dof", "residuals"):
             if field not in rec:
                 raise ScoriaInputError(f"{path}: line {i}: field '{field}' is missing")
+        c = rec["chi2_per_dof"]
+        if c is not None and not _finite(c):
+            raise ScoriaInputError(f"{path}: line {i}: field 'chi2_per_dof': {c!r} is not a finite number")
         if not isinstance(rec["residuals"], dict):
             raise ScoriaInputError(f"{path}: line {i}: field 'residuals' must be a mapping")
+        for name, r in rec["residuals"].items():
+            values = r if isinstance(r, list) else [r]
+            if not values or not all(_finite(v) for v in values):
+                raise ScoriaInputError(f"{path}: line {i}: field 'residuals.{name}' must be a finite "
+                                       "number or a list of them")
         records.append(rec)
     if not records:
         raise ScoriaInputError(f"{path}: the history file has no records")
     return records
+
+
+def _finite(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
 
 
 def rms(residual):

@@ -22,6 +22,19 @@ from .errors import ScoriaInputError
 __all__ = ["read_spheres", "read_contacts", "read_wall_contacts", "read_meta", "load_run",
            "Packing", "ContactSet", "DEFAULT_CONTACT_TOLERANCE"]
 
+#: meta.yaml ``format_version`` values this scoria reads (docs/contracts.md); a missing one is
+#: read as 1 (synthetic and early folders have none), any other is refused.
+META_FORMAT_VERSIONS = (1,)
+#: meta.yaml ``kind`` values (docs/contracts.md).
+RUN_KINDS = ("specimen", "repose")
+#: Largest |coordinate| and radius accepted (m): no specimen or heap is 1000 km across; beyond
+#: it the squared distances of the analysis lose every digit (1e300 m overflows to inf).
+MAX_COORDINATE = 1.0e6
+#: Largest extent of a packing (bounding box edge) in minimum diameters: a lone sphere far from
+#: the others makes the bounding-box domain and its central cube empty space (a confident wrong
+#: porosity), and real specimens span a few hundred Dmin (the paper's: ~400).
+MAX_EXTENT_OVER_DMIN = 1.0e6
+
 
 def read_spheres(path):
     """Read a YADE ``export.text`` sphere file.
@@ -33,7 +46,9 @@ def read_spheres(path):
 
     Returns ``(centres (N, 3), radii (N,))`` in metres.
     Raises ScoriaInputError naming the file and 1-based line for a missing file, a
-    non-numeric or short line, a non-finite value or a radius <= 0.
+    non-numeric or short line, a non-finite value, a radius <= 0, a coordinate or radius
+    beyond :data:`MAX_COORDINATE`, or a sphere so far from the others that the packing spans
+    more than :data:`MAX_EXTENT_OVER_DMIN` minimum diameters.
 
     >>> import tempfile, os
     >>> f = os.path.join(tempfile.mkdtemp(), "s.txt")
@@ -46,6 +61,8 @@ def read_spheres(path):
         raise ScoriaInputError(f"{path}: sphere file not found")
     rows = []
     linenos = []
+    if _is_binary(path):
+        raise ScoriaInputError(f"{path}: not a text file (expected '#format x_y_z_r' and one sphere a line)")
     with open(path, encoding="utf-8", errors="replace") as fh:
         for lineno, line in enumerate(fh, start=1):
             text = line.strip()
@@ -79,11 +96,33 @@ def read_spheres(path):
     if bad.any():
         k = int(np.argmax(bad))
         raise ScoriaInputError(f"{path}:{linenos[k]}: radius must be > 0, got {data[k, 3]!r}")
+    bad = np.abs(data[:, :4]).max(axis=1) > MAX_COORDINATE
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise ScoriaInputError(f"{path}:{linenos[k]}: coordinate or radius {np.abs(data[k, :4]).max():g} m "
+                               f"is beyond {MAX_COORDINATE:g} m (lengths are metres; no specimen is that large)")
+    lo = (data[:, :3] - data[:, 3:4]).min(axis=0)
+    hi = (data[:, :3] + data[:, 3:4]).max(axis=0)
+    dmin = 2.0 * float(data[:, 3].min())
+    extent = float((hi - lo).max())
+    if extent > MAX_EXTENT_OVER_DMIN * dmin:
+        far = np.abs(data[:, :3] - np.median(data[:, :3], axis=0)).max(axis=1)
+        k = int(np.argmax(far))
+        raise ScoriaInputError(f"{path}:{linenos[k]}: the spheres span {extent:.3g} m = {extent / dmin:.3g} Dmin "
+                               f"(more than {MAX_EXTENT_OVER_DMIN:g}); this sphere lies farthest from the others")
     return data[:, :3].copy(), data[:, 3].copy()
 
 
+def _is_binary(path):
+    """True when the file's start holds a NUL byte (a binary file, not an export text file)."""
+    with open(path, "rb") as fh:
+        return b"\0" in fh.read(8192)
+
+
 def _read_csv_rows(path, expected_header):
-    with open(path, newline="", encoding="utf-8") as fh:
+    if _is_binary(path):
+        raise ScoriaInputError(f"{path}: not a text file (expected CSV with header {','.join(expected_header)})")
+    with open(path, newline="", encoding="utf-8", errors="replace") as fh:
         reader = csv.reader(fh)
         try:
             header = [h.strip() for h in next(reader)]
@@ -134,8 +173,12 @@ def _contact_arrays(path, rows, n_spheres, second):
             wall.append(f[1])
         names = ["cx", "cy", "cz", "nx", "ny", "nz", "fn", "fs"]
         v = [_float(path, lineno, nm, t) for nm, t in zip(names, f[2:])]
-        if not all(np.isfinite(v[:6])):
-            raise ScoriaInputError(f"{path}:{lineno}: non-finite contact point or normal")
+        for nm, x in zip(names, v):
+            if not np.isfinite(x):
+                raise ScoriaInputError(f"{path}:{lineno}: field '{nm}' is not a finite number: {x!r}")
+        if max(abs(x) for x in v[:3]) > MAX_COORDINATE:
+            raise ScoriaInputError(f"{path}:{lineno}: contact point beyond {MAX_COORDINATE:g} m "
+                                   "(lengths are metres)")
         norm = float(np.linalg.norm(v[3:6]))
         if not norm > 0:
             raise ScoriaInputError(f"{path}:{lineno}: zero contact normal")
@@ -175,11 +218,29 @@ def read_meta(path):
             meta = yaml.safe_load(fh)
     except yaml.YAMLError as exc:
         raise ScoriaInputError(f"{path}: not valid YAML: {exc}".replace("\n", " ")) from None
+    except UnicodeDecodeError:
+        raise ScoriaInputError(f"{path}: not a text file (expected the YAML meta data of an export)") from None
     if meta is None:
         return {}
     if not isinstance(meta, dict):
         raise ScoriaInputError(f"{path}: expected a mapping of keys, got {type(meta).__name__}")
+    check_meta(meta, path)
     return meta
+
+
+def check_meta(meta, path):
+    """The meta.yaml keys scoria relies on: known ``format_version`` and ``kind``, and
+    ``n_spheres`` a whole number (compared with spheres.txt by :func:`load_run`)."""
+    version = meta.get("format_version", 1)
+    if isinstance(version, bool) or version not in META_FORMAT_VERSIONS:
+        raise ScoriaInputError(f"{path}: field 'format_version': {version!r} is not supported (this scoria "
+                               f"reads {', '.join(map(str, META_FORMAT_VERSIONS))})")
+    kind = meta.get("kind")
+    if kind is not None and kind not in RUN_KINDS:
+        raise ScoriaInputError(f"{path}: field 'kind': {kind!r} is not one of {', '.join(RUN_KINDS)}")
+    n = meta.get("n_spheres")
+    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or n < 1):
+        raise ScoriaInputError(f"{path}: field 'n_spheres': {n!r} is not a positive whole number")
 
 
 def _meta_domain(path, meta):
@@ -187,10 +248,18 @@ def _meta_domain(path, meta):
     if d is None:
         return None
     try:
-        return Box(d["min"], d["max"])
+        box = Box(d["min"], d["max"])
     except (KeyError, TypeError, ValueError) as exc:
         raise ScoriaInputError(f"{path}: field 'domain' must be {{min: [x,y,z], max: [x,y,z]}} "
                                f"with min < max: {exc}") from None
+    check_box(box, f"{path}: field 'domain'")
+    return box
+
+
+def check_box(box, where):
+    """Refuse a domain with a bound beyond :data:`MAX_COORDINATE` (``where`` names it)."""
+    if max(np.abs(box.lo).max(), np.abs(box.hi).max()) > MAX_COORDINATE:
+        raise ScoriaInputError(f"{where}: bound beyond {MAX_COORDINATE:g} m (lengths are metres)")
 
 
 class Packing:
@@ -267,6 +336,9 @@ def load_run(run_dir, domain=None, contact_tolerance=None):
     centres, radii = read_spheres(spheres)
     meta_path = os.path.join(run_dir, "meta.yaml")
     meta = read_meta(meta_path)
+    if meta.get("n_spheres") is not None and meta["n_spheres"] != radii.size:
+        raise ScoriaInputError(f"{meta_path}: field 'n_spheres' is {meta['n_spheres']} but {spheres} holds "
+                               f"{radii.size} spheres (a truncated or mixed-up export)")
     meta_domain = _meta_domain(meta_path, meta)
     if contact_tolerance is not None and not float(contact_tolerance) >= 0:
         raise ScoriaInputError(f"--contact-tolerance must be >= 0, got {contact_tolerance!r}")

@@ -27,6 +27,7 @@ index and name, and the field.
 """
 import datetime
 import math
+import os
 
 import numpy as np
 import yaml
@@ -35,6 +36,8 @@ from .atomic import write_text
 from .errors import ScoriaInputError
 
 FORMAT_VERSION = 1
+#: First line of every file :func:`save_measurements` writes (how an earlier output is recognised).
+HEADER = "# scoria measurements file"
 TESTS = ("specimen", "repose")
 KINDS = ("laboratory", "reference_simulation", "synthetic")
 
@@ -71,6 +74,48 @@ CURVES = {
 
 OBSERVABLES = tuple(SCALARS) + tuple(CURVES)
 _REQUIRED = ("name", "test", "sample", "sigma", "units", "kind", "source")
+
+#: Physical range of the values (scalars) or y (curves) where the observable has one: a value
+#: outside is a unit or typing error (porosity 41 is a percentage, not a fraction).
+VALUE_RANGES = {
+    "porosity": (0.0, 1.0), "coordination_number": (0.0, None),
+    "coordination_number_no_rattlers": (0.0, None), "coordination_number_with_walls": (0.0, None),
+    "coordination_number_all": (0.0, None), "fabric_anisotropy": (0.0, None),
+    "psd_mean_over_dmax": (0.0, None), "psd_median_over_dmax": (0.0, None),
+    "cmc_edge_over_dmax": (0.0, None), "S3": (0.0, None), "sigma_n_empirical": (0.0, None),
+    "angle_of_repose_deg": (0.0, 90.0), "heap_height": (0.0, None), "heap_base_diameter": (0.0, None),
+    "Gs": (0.0, None), "gamma_alpha": (0.0, None), "gsd": (0.0, 100.0), "homogeneity": (0.0, None),
+    "psd": (0.0, 1.0), "intrusion": (0.0, 1.0),
+}
+
+#: Where the sample names live: params/samples/<name>.yaml of the suite (beside analysis/).
+SAMPLES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                           "params", "samples")
+
+
+def known_samples():
+    """Sample names of ``params/samples/*.yaml``, or None when scoria runs outside the suite
+    (installed elsewhere: it cannot know the samples and checks none)."""
+    if not os.path.isdir(SAMPLES_DIR):
+        return None
+    return sorted(f[:-5] for f in os.listdir(SAMPLES_DIR) if f.endswith(".yaml"))
+
+
+def expected_units(name):
+    """``(units, x_units)`` of observable ``name`` from the catalogue (x_units None for scalars)."""
+    if name in CURVES:
+        return CURVES[name][3], CURVES[name][2]
+    return SCALARS[name][0], None
+
+
+def _check_range(name, values, where, field):
+    lo, hi = VALUE_RANGES.get(name, (None, None))
+    for k, v in enumerate(values):
+        if (lo is not None and v < lo) or (hi is not None and v > hi):
+            at = f"[{k}]" if len(values) > 1 else ""
+            span = f"[{lo:g}, {hi:g}]" if hi is not None else f">= {lo:g}"
+            raise ScoriaInputError(f"{where}: field '{field}'{at}: {v:g} is outside the range of "
+                                   f"{name} ({span} {expected_units(name)[0]})")
 
 
 def observable_key(entry):
@@ -114,7 +159,7 @@ def _number(value, where, field):
     return float(value)
 
 
-def validate(doc, path="<measurements>", lines=None):
+def validate(doc, path="<measurements>", lines=None, require_version=False):
     """Check a parsed measurements document; return the list of normalised observable dicts.
 
     Parameters
@@ -122,20 +167,29 @@ def validate(doc, path="<measurements>", lines=None):
     doc : dict, the parsed YAML.
     path : str, file name used in error messages.
     lines : list of int, optional line number of each entry (for messages).
+    require_version : bool, a missing ``format_version`` is an error (always so for files,
+        :func:`load_measurements`; an in-memory document defaults to the current version).
 
+    Every entry is checked against the catalogue: ``name`` an observable of SCALARS / CURVES,
+    ``units`` (and a curve's ``x_units``) exactly that observable's units, the value inside its
+    physical range (VALUE_RANGES), ``sample`` one of params/samples (:func:`known_samples`).
     Scalars get ``value`` and ``sigma`` as floats; curves get ``x``, ``y`` and ``sigma`` as lists
     of floats of equal length (a scalar sigma is broadcast).
     """
     if not isinstance(doc, dict):
         raise ScoriaInputError(f"{path}: the file must be a YAML mapping with an 'observables' list")
+    if require_version and "format_version" not in doc:
+        raise ScoriaInputError(f"{path}: field 'format_version' is missing (this scoria reads "
+                               f"format_version: {FORMAT_VERSION})")
     version = doc.get("format_version", FORMAT_VERSION)
-    if version != FORMAT_VERSION:
+    if isinstance(version, bool) or version != FORMAT_VERSION:
         raise ScoriaInputError(f"{path}: field 'format_version': {version!r} is not supported "
                                f"(this scoria reads {FORMAT_VERSION})")
     entries = doc.get("observables")
     if not isinstance(entries, list) or not entries:
         raise ScoriaInputError(f"{path}: field 'observables': must be a non-empty list")
     lines = lines or []
+    samples = known_samples()
     out, seen = [], {}
     for i, raw in enumerate(entries):
         line = f" (line {lines[i]})" if i < len(lines) else ""
@@ -155,6 +209,14 @@ def validate(doc, path="<measurements>", lines=None):
             raise ScoriaInputError(f"{where}: field 'kind': {raw['kind']!r} is not one of {', '.join(KINDS)}")
         if not isinstance(raw["sample"], str) or not raw["sample"]:
             raise ScoriaInputError(f"{where}: field 'sample': must be a sample name such as sample1")
+        units, x_units = expected_units(name)
+        if str(raw["units"]) != units:
+            raise ScoriaInputError(f"{where}: field 'units': {raw['units']!r} is not the units of {name}: "
+                                   f"give the value in {units!r} (scoria compares numbers in the "
+                                   "catalogue's units, it does not convert)")
+        if x_units is not None and "x_units" in raw and str(raw["x_units"]) != x_units:
+            raise ScoriaInputError(f"{where}: field 'x_units': {raw['x_units']!r} is not the x units of "
+                                   f"{name}: give x in {x_units!r}")
         entry = dict(raw)
         if name in CURVES:
             if "x" not in raw or "y" not in raw:
@@ -172,6 +234,7 @@ def validate(doc, path="<measurements>", lines=None):
                 entry["sigma"] = [_number(raw["sigma"], where, "sigma")] * len(entry["x"])
             if any(s <= 0 for s in entry["sigma"]):
                 raise ScoriaInputError(f"{where}: field 'sigma': every sigma must be > 0")
+            _check_range(name, entry["y"], where, "y")
             entry.setdefault("x_units", CURVES[name][2])
         else:
             if "value" not in raw:
@@ -180,6 +243,10 @@ def validate(doc, path="<measurements>", lines=None):
             entry["sigma"] = _number(raw["sigma"], where, "sigma")
             if entry["sigma"] <= 0:
                 raise ScoriaInputError(f"{where}: field 'sigma': must be > 0 (got {entry['sigma']})")
+            _check_range(name, [entry["value"]], where, "value")
+        if samples is not None and raw["sample"] not in samples:
+            raise ScoriaInputError(f"{where}: field 'sample': {raw['sample']!r} is not a sample of "
+                                   f"params/samples/ (known: {', '.join(samples)})")
         key = observable_key(entry)
         if key in seen:
             raise ScoriaInputError(f"{where}: duplicate of observables[{seen[key]}] ({key_label(key)})")
@@ -196,13 +263,15 @@ def load_measurements(path):
             text = fh.read()
     except OSError as exc:
         raise ScoriaInputError(f"{path}: cannot read the measurements file ({exc.strerror})")
+    except UnicodeDecodeError:
+        raise ScoriaInputError(f"{path}: not a text file (expected a measurements YAML)") from None
     try:
         doc = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         at = f" (line {mark.line + 1})" if mark is not None else ""
         raise ScoriaInputError(f"{path}{at}: not valid YAML: {getattr(exc, 'problem', exc)}")
-    return validate(doc, path, _entry_lines(text))
+    return validate(doc, path, _entry_lines(text), require_version=True)
 
 
 def _plain(entry):
@@ -224,7 +293,7 @@ def save_measurements(path, observables, description=""):
     doc = {"format_version": FORMAT_VERSION, "description": description,
            "observables": [_plain(e) for e in observables]}
     validate(yaml.safe_load(yaml.safe_dump(doc)), path)
-    write_text(path, "# scoria measurements file (schema: scoria.measurements)\n"
+    write_text(path, HEADER + " (schema: scoria.measurements)\n"
                + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100))
 
 

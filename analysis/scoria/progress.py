@@ -8,6 +8,11 @@ import sys
 import time
 
 
+#: Default ``stream``: the sys.stderr of the moment a Progress is made (not of the import, so a
+#: replaced stderr -- a test's capture, a redirect -- is followed).
+STDERR = object()
+
+
 class Progress:
     """Report progress of ``total`` units of work labelled ``label``.
 
@@ -15,12 +20,12 @@ class Progress:
     >>> p.update(50); p.done()
     """
 
-    def __init__(self, total, label, unit="", interval=2.0, stream=sys.stderr):
+    def __init__(self, total, label, unit="", interval=2.0, stream=STDERR):
         self.total = max(float(total), 1.0)
         self.label = label
         self.unit = unit
         self.interval = interval
-        self.stream = stream
+        self.stream = sys.stderr if stream is STDERR else stream
         self.start = time.monotonic()
         self.last = self.start
         self.count = 0.0

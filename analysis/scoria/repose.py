@@ -294,9 +294,10 @@ def measure_run(run_dir, n_sectors=8):
     run_dir = os.fspath(run_dir)
     if not os.path.isdir(run_dir):
         raise ScoriaInputError(f"{run_dir}: run folder not found")
-    centres, radii = read_spheres(os.path.join(run_dir, "spheres.txt"))
     meta_path = os.path.join(run_dir, "meta.yaml")
     meta = read_meta(meta_path)
+    check_heap(meta, meta_path)
+    centres, radii = read_spheres(os.path.join(run_dir, "spheres.txt"))
     rep = meta.get("repose") or {}
     if not isinstance(rep, dict):
         raise ScoriaInputError(f"{meta_path}: field 'repose' must be a mapping")
@@ -312,6 +313,8 @@ def measure_run(run_dir, n_sectors=8):
     except (TypeError, ValueError, IndexError, KeyError) as exc:
         raise ScoriaInputError(f"{meta_path}: bad 'repose.floor_z', 'repose.axis_xy' or "
                                f"'domain.min': {exc}") from None
+    if not all(math.isfinite(v) for v in (floor_z, *(axis or ()))):
+        raise ScoriaInputError(f"{meta_path}: 'repose.floor_z' / 'repose.axis_xy' must be finite numbers")
     try:
         res = angle_of_repose(centres, radii, floor_z, axis, n_sectors=n_sectors)
     except ScoriaInputError as exc:
@@ -321,6 +324,19 @@ def measure_run(run_dir, n_sectors=8):
     res["run_dir"] = run_dir
     res["run"] = run_parameters(meta)
     return res
+
+
+def check_heap(meta, meta_path):
+    """Refuse a run whose meta.yaml says it is not a repose heap (``kind: specimen``).
+
+    A folder without meta.yaml, or whose meta.yaml has no ``kind``, is measured as a heap
+    (synthetic heaps have none); ``kind: repose`` is a heap; any other kind is refused, so a
+    box of grains never gets an "angle of repose".
+    """
+    kind = meta.get("kind")
+    if kind is not None and kind != "repose":
+        raise ScoriaInputError(f"{meta_path}: field 'kind' is {kind!r}, not 'repose': this run is not a "
+                               "heap, it has no angle of repose (use 'scoria analyze' for a specimen)")
 
 
 def run_parameters(meta):

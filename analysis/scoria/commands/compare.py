@@ -1,35 +1,59 @@
-"""`scoria compare MEASUREMENTS RUN_DIR...`: residuals, chi^2/dof, residual figure, history record."""
+"""`scoria compare MEASUREMENTS RUN_DIR...`: residuals, chi^2/dof, residual figure, history record.
+
+OUT (default ./compare) follows the output-folder rules of :mod:`scoria.outputs`; the history
+file is only ever appended to, and only when it is a history file already (or new).
+"""
 import os
 
 from ..atomic import write_json
 from ..compare import append_history, compare, history_record, load_runs, report_text, residual_figure
+from ..errors import ScoriaInputError
 from ..measurements import load_measurements
+from ..outputs import check_file, check_folder, staged_folder
 
 
 def register(sub):
     p = sub.add_parser("compare", help="compare runs with measurements: residuals, chi2/dof, history")
     p.add_argument("measurements", help="measurements YAML (see scoria.measurements)")
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
-    p.add_argument("--out", default="compare", help="folder for compare.json and residuals.png (default ./compare)")
+    p.add_argument("--out", default="compare",
+                   help="folder for compare.json and residuals.png (default ./compare); an existing one "
+                        "is replaced only if it is an earlier 'scoria compare' output")
     p.add_argument("--history", default="model_error_history.jsonl",
                    help="history file to append to (default ./model_error_history.jsonl)")
     p.add_argument("--no-history", action="store_true", help="do not append a history record")
     p.set_defaults(func=run)
 
 
+def check_history(path, inputs):
+    """Refuse, before any work, a --history that is not a history file (appending would corrupt it)."""
+    from ..history import load_history
+    check_file(path, inputs, option="--history", owned=lambda p: True, what="history file")
+    if os.path.isfile(path) and os.path.getsize(path) > 0:
+        load_history(path)          # one line naming the file and line when it is not one
+
+
 def run(args):
+    inputs = [args.measurements, *args.run_dirs]
+    check_folder(args.out, "compare", inputs=inputs)                 # before any work
+    if not args.no_history:
+        check_history(args.history, inputs)
+        if os.path.realpath(args.history).startswith(os.path.realpath(args.out) + os.sep):
+            raise ScoriaInputError(f"--history {args.history}: lies inside --out {args.out}, "
+                                   "which is replaced whole: keep the history outside it")
     obs = load_measurements(args.measurements)
     runs = load_runs(args.run_dirs)
     result = compare(obs, runs)
+    record = history_record(result, runs, args.measurements)
+    with staged_folder(args.out, "compare", inputs=inputs) as tmp:
+        write_json(os.path.join(tmp, "compare.json"), {**record, "rows": result["rows"],
+                   "missing_reasons": result["missing"], "unmeasured": result["unmeasured"],
+                   "notes": result["notes"], "localisation": result["localisation"], "fails": result["fails"]})
+        if result["rows"]:
+            residual_figure(result, os.path.join(tmp, "residuals.png"),
+                            title=f"{os.path.basename(args.measurements)} vs simulation")
     for line in report_text(result, args.measurements):
         print(line)
-    record = history_record(result, runs, args.measurements)
-    write_json(os.path.join(args.out, "compare.json"), {**record, "rows": result["rows"],
-               "missing_reasons": result["missing"], "unmeasured": result["unmeasured"],
-               "notes": result["notes"], "localisation": result["localisation"], "fails": result["fails"]})
-    if result["rows"]:
-        residual_figure(result, os.path.join(args.out, "residuals.png"),
-                        title=f"{os.path.basename(args.measurements)} vs simulation")
     if not args.no_history:
         append_history(args.history, record)
         print(f"history: appended record to {args.history}")

@@ -7,12 +7,18 @@ the candidates (see scoria.diagnose).
 """
 import glob
 import os
+import re
 
 from ..atomic import write_json, write_text
 from ..compare import load_runs
 from ..diagnose import LIBRARY, as_json, diagnose_runs, parse_candidate, plan_tables, report_lines
 from ..errors import ScoriaInputError
 from ..measurements import load_measurements
+from ..options import seed_list
+from ..outputs import check_file, json_with_keys, text_starting
+
+#: The first two lines of every plan table (how an earlier plan is told from a user's table).
+PLAN_HEAD = ("# script: ", "# scoria diagnose --plan")
 
 
 def register(sub):
@@ -23,11 +29,14 @@ def register(sub):
     p.add_argument("--plan-name", default="diagnose", help="table name prefix (run folders runs/<name>_<test>/)")
     p.add_argument("--candidate", action="append", default=[], metavar="NAME[.PARAM=v1,v2]",
                    help=f"candidate effect (repeatable; default: the library {', '.join(LIBRARY)} minus the baseline's)")
-    p.add_argument("--seeds", help="comma-separated seeds for the plan (default: the baseline's)")
+    p.add_argument("--seeds", type=seed_list, metavar="S1,S2,...",
+                   help="comma-separated seeds (whole numbers >= 0) for the plan (default: the baseline's)")
     p.add_argument("--runs", nargs="*", default=[], metavar="RUN_DIR", help="the plan's runs (collect)")
     p.add_argument("--runs-from", action="append", default=[], metavar="DIR",
                    help="collect every run folder (with meta.yaml) below DIR")
-    p.add_argument("--out", default="diagnosis.json", help="diagnosis JSON (default ./diagnosis.json)")
+    p.add_argument("--out", default="diagnosis.json",
+                   help="diagnosis JSON (default ./diagnosis.json); an existing file is replaced only if it "
+                        "is an earlier diagnosis")
     p.set_defaults(func=run)
 
 
@@ -37,13 +46,30 @@ def _candidates(args, base_effects):
     return [parse_candidate(n) for n in LIBRARY if n not in base_effects]
 
 
+def _check_outputs(args, inputs):
+    """Every file the command will write, checked before any work (scoria.outputs rules)."""
+    if args.plan:
+        if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]*", args.plan_name) or ".." in args.plan_name:
+            raise ScoriaInputError(f"--plan-name {args.plan_name}: must be a plain name (letters, digits, "
+                                   "_ . -): it names the table files and the run folders")
+        if os.path.lexists(args.plan) and not os.path.isdir(args.plan):
+            raise ScoriaInputError(f"--plan {args.plan}: exists and is not a folder")
+        return [check_file(os.path.join(args.plan, f"{args.plan_name}_{test}.table"), inputs,
+                           option="--plan", owned=text_starting(*PLAN_HEAD), what="plan table")
+                for test in ("specimen", "repose")]
+    return [check_file(args.out, inputs, owned=json_with_keys("verdict", "candidates"), what="diagnosis JSON")]
+
+
 def run(args):
+    inputs = [args.measurements, *args.baseline, *args.runs, *args.runs_from]
+    for text in args.candidate:                                  # a bad --candidate: before any work
+        parse_candidate(text)
+    _check_outputs(args, inputs)
     obs = load_measurements(args.measurements)
     baseline = load_runs(args.baseline)
     cands = _candidates(args, baseline[0]["effects"])
     if args.plan:
-        seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else None
-        tables, total = plan_tables(obs, baseline, cands, seeds)
+        tables, total = plan_tables(obs, baseline, cands, args.seeds)
         for test, text in tables.items():
             path = os.path.join(args.plan, f"{args.plan_name}_{test}.table")
             write_text(path, text)

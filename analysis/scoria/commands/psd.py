@@ -2,12 +2,13 @@
 
 Writes OUT_DIR/analysis.json (atomically) with the ``psd`` fields of docs/contracts.md and
 the figures psd_F3V.png, psd_f3V.png, psd_gsd.png. The domain / cmc options mean the same
-as in ``scoria analyze``.
+as in ``scoria analyze``. OUT_DIR follows the output-folder rules of :mod:`scoria.outputs`.
 """
 import os
 import sys
 
-from .analyze import _count  # same meaning of --points as scoria analyze
+from .. import options
+from .analyze import MAX_PSD_POINTS, psd_points
 
 EPILOG = """\
 P(x) is the diameter of the largest void ball containing the void point x (all spheres are
@@ -23,11 +24,14 @@ def register(sub):
                        description="Pore size distribution (paper 4.4) of an exported specimen in its cmc.",
                        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("run_dir", metavar="RUN_DIR", help="export folder (needs spheres.txt)")
-    p.add_argument("--points", type=_count, default=100_000, metavar="N",
-                   help="void points of the Monte Carlo sample (default 1e5)")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
+    p.add_argument("--points", type=psd_points, default=100_000, metavar="N",
+                   help=f"void points of the Monte Carlo sample (default 1e5; at most {MAX_PSD_POINTS:.0e} "
+                        "and what the memory holds, ~1 kB a point)")
+    p.add_argument("--seed", type=options.seed, default=0, metavar="S", help="random seed, >= 0 (default 0)")
     add_domain_cmc_arguments(p)
-    p.add_argument("--out", default=None, metavar="OUT_DIR", help="output folder (default RUN_DIR/psd)")
+    p.add_argument("--out", default=None, metavar="OUT_DIR",
+                   help="output folder (default RUN_DIR/psd); an existing one is replaced only if it "
+                        "is an earlier 'scoria psd' output")
     p.add_argument("--no-figures", action="store_true", help="write analysis.json only")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=run)
@@ -36,11 +40,13 @@ def register(sub):
 def run(args):
     from ..atomic import write_json
     from ..psd import analyze_psd
-    from .analyze import _jsonable, load_packing_and_cmc, staged_folder
+    from ..outputs import check_folder, staged_folder
+    from .analyze import _jsonable, load_packing_and_cmc
 
-    packing, cmc = load_packing_and_cmc(args)
     out_dir = args.out or os.path.join(args.run_dir, "psd")
-    with staged_folder(out_dir) as tmp:
+    check_folder(out_dir, "psd", inputs=[args.run_dir])            # before any work
+    packing, cmc = load_packing_and_cmc(args)
+    with staged_folder(out_dir, "psd", inputs=[args.run_dir]) as tmp:
         res = analyze_psd(packing, cmc, n_points=args.points, seed=args.seed,
                           out_dir=None if args.no_figures else tmp, progress=not args.quiet,
                           label=f"{packing.name}" + (f" ({packing.sample})" if packing.sample else ""))

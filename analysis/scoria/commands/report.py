@@ -14,7 +14,9 @@ def register(sub):
                     "them together on Fig. 8, 9, 10, 11 and 13; print a side-by-side table.")
     p.add_argument("analysis_dirs", nargs="+", metavar="ANALYSIS_DIR",
                    help="folders holding analysis.json (or the analysis.json files themselves)")
-    p.add_argument("--out", required=True, metavar="OUT_DIR", help="folder for the combined figures")
+    p.add_argument("--out", required=True, metavar="OUT_DIR",
+                   help="folder for the combined figures; an existing one is replaced only if it is "
+                        "an earlier 'scoria report' output")
     p.set_defaults(func=run)
 
 
@@ -28,9 +30,20 @@ def load_analysis(path):
             res = json.load(fh)
     except json.JSONDecodeError as exc:
         raise ScoriaInputError(f"{f}:{exc.lineno}: not valid JSON ({exc.msg})") from None
+    except UnicodeDecodeError:
+        raise ScoriaInputError(f"{f}: not a text file (expected the JSON of `scoria analyze`)") from None
+    if not isinstance(res, dict):
+        raise ScoriaInputError(f"{f}: not a JSON object: not a `scoria analyze` result")
     for key in ("name", "porosity", "gamma_alpha", "homogeneity"):
         if key not in res:
             raise ScoriaInputError(f"{f}: field '{key}' missing: not a `scoria analyze` result")
+    # the figures index these: a wrong type would be a traceback deep inside matplotlib
+    if not isinstance(res["porosity"], (int, float)) or isinstance(res["porosity"], bool):
+        raise ScoriaInputError(f"{f}: field 'porosity' must be a number, got {res['porosity']!r}")
+    for key, sub in (("gamma_alpha", ("alpha_deg", "gamma")), ("homogeneity", ())):
+        if not isinstance(res[key], dict) or any(not isinstance(res[key].get(k), list) for k in sub):
+            raise ScoriaInputError(f"{f}: field '{key}' must be a mapping"
+                                   + (f" with lists {', '.join(sub)}" if sub else ""))
     return res
 
 
@@ -60,10 +73,11 @@ def table(results):
 
 
 def run(args):
-    from ..commands.analyze import staged_folder
     from ..figures import draw_all
+    from ..outputs import check_folder, staged_folder
+    check_folder(args.out, "report", inputs=args.analysis_dirs)     # before any work
     results = [load_analysis(p) for p in args.analysis_dirs]
-    with staged_folder(args.out) as tmp:
+    with staged_folder(args.out, "report", inputs=args.analysis_dirs) as tmp:
         paths = draw_all(results, tmp)
     print(table(results))
     print(f"wrote {len(paths)} figures to {args.out}", file=sys.stderr)

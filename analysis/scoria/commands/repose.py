@@ -1,21 +1,29 @@
 """`scoria repose RUN_DIR [--out OUT]`: angle of repose of an exported heap.
 
-Writes ``OUT/analysis.json`` atomically (default ``OUT = RUN_DIR/analysis``) with the
-contract fields ``angle_of_repose_deg``, ``angle_of_repose_ci95``,
-``angle_of_repose_methods``, ``heap_height``, ``heap_base_diameter`` and the per-sector
-angles (see :mod:`scoria.repose`), and prints a table with uncertainties and units.
+Writes ``OUT/analysis.json`` (default ``OUT = RUN_DIR/repose``, its own folder: the
+``scoria analyze`` result in ``RUN_DIR/analysis`` is never touched) with the contract fields
+``angle_of_repose_deg``, ``angle_of_repose_ci95``, ``angle_of_repose_methods``,
+``heap_height``, ``heap_base_diameter`` and the per-sector angles (see :mod:`scoria.repose`),
+and prints a table with uncertainties and units. A run whose meta.yaml says ``kind: specimen``
+is refused (exit 2): a box of grains has no angle of repose.
 """
 import os
 
 from ..atomic import write_json
+from ..options import bounded_whole
+
+#: Most azimuthal sectors: more than one per degree leaves the cells empty.
+MAX_SECTORS = 360
 
 
 def register(sub):
     p = sub.add_parser("repose", help="angle of repose of a heap (cone fit, atan(2H/D), sectors)",
                        description=__doc__.split("\n\n")[1] if __doc__ else None)
-    p.add_argument("run_dir", help="export folder of a repose run (spheres.txt, meta.yaml)")
-    p.add_argument("--out", help="output folder (default RUN_DIR/analysis)")
-    p.add_argument("--sectors", type=int, default=8, help="azimuthal sectors (default 8)")
+    p.add_argument("run_dir", help="export folder of a repose run (spheres.txt, meta.yaml with kind: repose)")
+    p.add_argument("--out", help="output folder (default RUN_DIR/repose); an existing one is replaced only "
+                                 "if it is an earlier 'scoria repose' output")
+    p.add_argument("--sectors", type=bounded_whole(1, MAX_SECTORS), default=8,
+                   help=f"azimuthal sectors, 1..{MAX_SECTORS} (default 8)")
     p.set_defaults(func=run)
 
 
@@ -47,11 +55,16 @@ def format_table(res):
 
 
 def run(args):
-    from ..repose import measure_run
+    from ..io import read_meta
+    from ..outputs import check_folder, staged_folder
+    from ..repose import check_heap, measure_run
+    out = args.out or os.path.join(args.run_dir, "repose")
+    check_folder(out, "repose", inputs=[args.run_dir])                 # before any work
+    meta_path = os.path.join(args.run_dir, "meta.yaml")
+    check_heap(read_meta(meta_path), meta_path)
     res = measure_run(args.run_dir, n_sectors=args.sectors)
-    out = args.out or os.path.join(args.run_dir, "analysis")
-    path = os.path.join(out, "analysis.json")
-    write_json(path, res)
+    with staged_folder(out, "repose", inputs=[args.run_dir]) as tmp:
+        write_json(os.path.join(tmp, "analysis.json"), res)
     print(format_table(res))
-    print(f"wrote {path}")
+    print(f"wrote {os.path.join(out, 'analysis.json')}")
     return 0
