@@ -16,6 +16,7 @@ Example
 {'rolling_resistance': {'mu_r': 0.6}}
 """
 import importlib
+import math
 import os
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
@@ -56,15 +57,29 @@ def validate(requested):
         for pname, meta in spec.items():
             value = values.pop(pname, meta["default"])
             default = meta["default"]
+            number = isinstance(value, (int, float)) and not isinstance(value, bool)
+            if isinstance(value, str) and isinstance(default, (int, float)) and not isinstance(default, bool):
+                try:                        # a float literal Python accepts ('1e3', 'nan')
+                    value, number = float(value), True
+                except ValueError:
+                    pass
             if isinstance(default, bool):
                 ok = isinstance(value, bool)
             elif isinstance(default, (int, float)):
-                ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+                ok = number
             else:
                 ok = isinstance(value, type(default))
             if not ok:
                 raise EffectError(f"effect {name}: parameter {pname} must be "
                                   f"{type(default).__name__}, got {value!r}", name)
+            if number and not math.isfinite(value):
+                # NaN compares false with both ends of a range: refuse it (and inf) explicitly
+                raise EffectError(f"effect {name}: {pname} must be a finite number "
+                                  f"({meta.get('units', '-')}), got {value!r}", name)
+            if isinstance(default, int) and not isinstance(default, bool) and isinstance(value, float):
+                if not value.is_integer():
+                    raise EffectError(f"effect {name}: {pname} must be a whole number, got {value!r}", name)
+                value = int(value)
             rng = meta.get("range")
             if rng is not None and isinstance(value, (int, float)) and not isinstance(value, bool):
                 lo, hi = rng

@@ -3,7 +3,10 @@
 Definition: with ``run.checkpoint_interval_s`` > 0 the run keeps DIR/.checkpoint/ holding
 params.yaml (the resolved params), scene.yade.gz (O.save) and state.json (the script's state).
 Running the same command again (same resolved params) O.loads the scene and continues; other
-params discard the checkpoint. The atomic export replaces DIR, removing the checkpoint. Inside yade.
+params discard the checkpoint (it is this command's own file). The export removes the checkpoint
+once the new export is complete (scene/export.py); an interrupted run (Ctrl-C, kill) keeps the last
+one. DIR itself was checked before any work (scene/outdir.py: a new or empty folder or a run
+folder of the same command). Inside yade.
 
 Example (inside yade)
 ---------------------
@@ -37,6 +40,9 @@ def exit_if_exported(params, out_dir, label):
         old = None
     new = P.to_plain(params)
     if old == new:
+        # leftovers of this command, if the run was stopped between the export and the cleanup
+        for own in (".checkpoint", ".export.part"):
+            shutil.rmtree(os.path.join(out_dir, own), ignore_errors=True)
         print(f"[{label}] {out_dir} was already exported with these params: nothing to do "
               "(change a param or remove the folder to run it again)", flush=True)
         sys.exit(0)

@@ -3,22 +3,29 @@
 Files: spheres.txt (``#format x_y_z_r``, sphere k = line k after the header, readable by
 ymport.text), contacts.csv, wall_contacts.csv, meta.yaml, specimen.vtu, members.csv (only when
 spheres are clump members). Only bodies whose shape is a Sphere are exported (clump bodies are
-skipped); contacts between members of one clump are not exported. Everything is written into a
-temporary sibling folder which is then renamed onto ``out_dir`` (a previous folder of that name,
-e.g. holding only .checkpoint, is replaced), so a folder is never half-written.
+skipped); contacts between members of one clump are not exported.
+
+Replacement rule (docs/contracts.md, "Run folders"): every file is first written completely into
+``out_dir/.export.part/``; only then the previous export's meta.yaml is removed, the new files
+are renamed into ``out_dir`` one by one (same file system: each rename is atomic), a file of the
+previous export that the new one does not have (e.g. members.csv) is removed, and meta.yaml
+comes last: a folder with meta.yaml holds one complete export. Only the export's own file names
+(scene.outdir.OWN_FILES), the staging folder and the run's .checkpoint are ever touched; any
+other file in ``out_dir`` (notes.txt, analysis/) is left as it is. Folders are created under
+the user's umask. A run interrupted during the renames leaves .export.part (which marks the folder
+as this command's) and no meta.yaml: the same command runs again and completes it.
 
 Example (inside yade)
 ---------------------
 >>> export_run("runs/demo", "specimen", params, {"walls_by_id": {0: "floor"}})   # doctest: +SKIP
 """
 import os
-import shutil
-import time
 
 import yaml
 from yade import O
 from yade.wrapper import Sphere
 
+from .outdir import begin_export, commit_export
 from .params import to_plain
 
 SPHERES_HEADER = "#format x_y_z_r"
@@ -119,20 +126,24 @@ def _vtu(index):
     )
 
 
-def export_run(out_dir, kind, params, extra_meta, walls_by_id):
-    """Write the run folder ``out_dir`` atomically; return its path.
+def _write(folder, name, text):
+    with open(os.path.join(folder, name), "w") as fh:
+        fh.write(text)
+
+
+def export_run(out_dir, kind, params, extra_meta, walls_by_id, render=None):
+    """Write the run folder ``out_dir`` (replacement rule in the module docstring); return its path.
 
     ``extra_meta`` is merged into meta.yaml after the standard keys (format_version, kind, name,
     sample, profile, seed, params, yade_version, steps, simulated_time, n_spheres); the caller
     supplies effects, gsd_target, size_scale, domain, box, gravity, wall_time, equilibrium,
-    time_saving (and kind-specific keys). ``walls_by_id`` = {body id: wall name}.
+    time_saving (and kind-specific keys). ``walls_by_id`` = {body id: wall name}. ``render``, if
+    given, is called with the staging folder to add files of OWN_FILES (e.g. heap.png) before
+    anything is replaced.
     """
     out_dir = os.path.abspath(out_dir)
-    parent, name = os.path.split(out_dir)
-    os.makedirs(parent, exist_ok=True)
-    tmp = os.path.join(parent, f".{name}.tmp-{os.getpid()}")
-    shutil.rmtree(tmp, ignore_errors=True)
-    os.makedirs(tmp)
+    name = os.path.basename(out_dir)
+    stage = begin_export(out_dir)
     index = sphere_index()
     import yade.config
     meta = {
@@ -143,26 +154,23 @@ def export_run(out_dir, kind, params, extra_meta, walls_by_id):
         "steps": int(O.iter), "simulated_time": float(O.time), "n_spheres": len(index),
     }
     meta.update(extra_meta)
-    with open(os.path.join(tmp, "spheres.txt"), "w") as fh:
-        fh.write(_spheres_text(index))
+    # meta.yaml first into the staging folder: it marks the folder as this command's while the
+    # rest is written; in out_dir it comes last
+    with open(os.path.join(stage, "meta.yaml"), "w") as fh:
+        yaml.safe_dump(to_plain(meta), fh, sort_keys=False)
+    _write(stage, "spheres.txt", _spheres_text(index))
     contacts, wall_contacts = _contacts(index, walls_by_id)
-    with open(os.path.join(tmp, "contacts.csv"), "w") as fh:
-        fh.write(contacts)
-    with open(os.path.join(tmp, "wall_contacts.csv"), "w") as fh:
-        fh.write(wall_contacts)
+    _write(stage, "contacts.csv", contacts)
+    _write(stage, "wall_contacts.csv", wall_contacts)
     members = _members(index)
     if members:
-        with open(os.path.join(tmp, "members.csv"), "w") as fh:
-            fh.write(members)
-    with open(os.path.join(tmp, "specimen.vtu"), "w") as fh:
-        fh.write(_vtu(index))
-    with open(os.path.join(tmp, "meta.yaml"), "w") as fh:
-        yaml.safe_dump(to_plain(meta), fh, sort_keys=False)
-    if os.path.exists(out_dir):
-        old = os.path.join(parent, f".{name}.old-{os.getpid()}-{int(time.time())}")
-        os.replace(out_dir, old)
-        os.replace(tmp, out_dir)
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        os.replace(tmp, out_dir)
+        _write(stage, "members.csv", members)
+    _write(stage, "specimen.vtu", _vtu(index))
+    if render is not None:
+        render(stage)
+    others = commit_export(out_dir)           # the new export is complete: replace the old one
+    if others:
+        print(f"[export] {out_dir} also holds {', '.join(others[:6])}"
+              f"{' ...' if len(others) > 6 else ''}: left as they are (they may describe an "
+              "earlier export)", flush=True)
     return out_dir

@@ -61,6 +61,8 @@ RANGES = {
     "numerics.unload_steps": (0, None, "steps", True),
     "numerics.unload_release_steps": (0, None, "steps", True),
     "numerics.final_dt_safety": (0.0, 1.0, "-", False),
+    "numerics.rotational_dt_safety": (0.0, 1.0, "-", False),
+    "numerics.rotational_contacts": (1.0, 12.0, "contacts", True),
     "numerics.final_damping": (0.0, 0.99, "-", True),
     "numerics.rattler_quench_every": (0, None, "steps", True),
     "numerics.handover_uf_factor": (1.0, None, "-", True),
@@ -112,12 +114,12 @@ def _display(path):
 
 def load_yaml(path):
     """(data, {dotted key: line}) of a YAML mapping file; ParamsError for missing/malformed."""
+    from .table import read_text
     rel = _display(path)
     try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except OSError as exc:
-        raise ParamsError(f"{rel}: cannot read ({exc.strerror})") from None
+        text = read_text(path, ParamsError, "text (UTF-8) YAML file")
+    except ParamsError as exc:
+        raise ParamsError(str(exc).replace(path, rel, 1)) from None
     try:
         data = yaml.safe_load(text)
         node = yaml.compose(text)
@@ -165,22 +167,52 @@ def _set(params, dotted, value):
     cur[parts[-1]] = value
 
 
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _number_literal(value):
+    """A string that is a Python float literal ('1e7', 'inf', '1_000') as a number, else as is.
+
+    YAML 1.1 reads 1e7 (no dot) as a string; every literal Python's float() accepts is a number.
+    """
+    if isinstance(value, str):
+        for conv in (int, float):
+            try:
+                return conv(value.strip())
+            except ValueError:
+                pass
+    return value
+
+
 def _type_ok(default, value):
     if default is None or value is None:
         return True
     if isinstance(default, bool):
         return isinstance(value, bool)
     if isinstance(default, float):
-        return isinstance(value, (int, float)) and not isinstance(value, bool)
+        return _is_number(value)
     if isinstance(default, int):
-        return isinstance(value, int) and not isinstance(value, bool)
+        # a whole number written as a float literal (3.0, 1e6) is an int; 3.5 is not
+        return _is_number(value) and (isinstance(value, int) or
+                                      (math.isfinite(value) and float(value).is_integer()))
     return isinstance(value, type(default))
 
 
 def _coerce(default, value):
     if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
+    if isinstance(default, int) and not isinstance(default, bool) and isinstance(value, float):
+        return int(value)
     return value
+
+
+def _type_error(where, key, default, value):
+    if isinstance(default, int) and not isinstance(default, bool) and _is_number(value):
+        return ParamsError(f"{where}: {key} must be a whole number (int like its default {default!r}), "
+                           f"got {value!r}")
+    return ParamsError(f"{where}: {key} must be {type(default).__name__} like its default "
+                       f"{default!r}, got {value!r}")
 
 
 class _Resolver:
@@ -199,7 +231,7 @@ class _Resolver:
         for key, value in _flatten(data).items():
             top = key.split(".")[0]
             if top == "effects":
-                self._merge_effects(value, where_of(key))
+                self._merge_effects(value, where_of)
                 continue
             if top == "gsd" or may_add or not self.params:
                 pass
@@ -210,13 +242,14 @@ class _Resolver:
                 for sub in value:
                     self.where[f"gsd.{sub}"] = where_of(f"gsd.{sub}")
 
-    def _merge_effects(self, value, where):
+    def _merge_effects(self, value, where_of):
         if value is None:
             return
         if not isinstance(value, dict):
-            raise ParamsError(f"{where}: 'effects' must be a mapping {{name: {{param: value}}}}")
+            raise ParamsError(f"{where_of('effects')}: 'effects' must be a mapping {{name: {{param: value}}}}")
         eff = self.params.setdefault("effects", {})
         for name, pars in value.items():
+            where = where_of(f"effects.{name}")
             if pars is False:
                 eff.pop(name, None)
                 continue
@@ -231,9 +264,10 @@ class _Resolver:
         old = get(self.params, key, _MISSING)
         if old is _MISSING and must_exist:
             raise ParamsError(f"{where}: unknown parameter '{key}'")
+        if old is not _MISSING and _is_number(old) and isinstance(value, str):
+            value = _number_literal(value)
         if old is not _MISSING and not _type_ok(old, value):
-            raise ParamsError(f"{where}: {key} must be {type(old).__name__} like its default "
-                              f"{old!r}, got {value!r}")
+            raise _type_error(where, key, old, value)
         _set(self.params, key, _coerce(old, value) if old is not _MISSING else value)
         self.where[key] = where
 
@@ -261,13 +295,7 @@ def parse_value(text):
         value = yaml.safe_load(text)
     except yaml.YAMLError:
         return text
-    if isinstance(value, str):          # YAML 1.1 reads 2e7 as a string: accept Python numbers
-        for conv in (int, float):
-            try:
-                return conv(value)
-            except ValueError:
-                pass
-    return value
+    return _number_literal(value)       # YAML 1.1 reads 2e7 as a string: accept Python numbers
 
 
 def resolve(command, sample, profile, params_file=None, sets=(), add_effects=(), no_effects=(),
@@ -283,6 +311,10 @@ def resolve(command, sample, profile, params_file=None, sets=(), add_effects=(),
     sample = row.pop("sample", None) or sample
     profile = row.pop("profile", None) or profile
     for kind, name in (("samples", sample), ("profiles", profile)):
+        if not name and table_row is not None:
+            raise ParamsError(f"{table_where}: no {kind[:-1]} (the table needs a column "
+                              f"'{kind[:-1]}' with a value in every row, e.g. '{_first(kind)}'; "
+                              f"choose one of {_names(kind)})")
         if not name:
             raise ParamsError(f"--{kind[:-1]}: missing (choose one of {_names(kind)})")
         path = os.path.join(PARAMS_DIR, kind, f"{name}.yaml")
@@ -321,10 +353,66 @@ def resolve(command, sample, profile, params_file=None, sets=(), add_effects=(),
     return r.params
 
 
-def _names(kind):
+def names(kind):
+    """The sample or profile names available: ``kind`` 'samples' or 'profiles' (params/<kind>/)."""
     folder = os.path.join(PARAMS_DIR, kind)
-    names = sorted(f[:-5] for f in os.listdir(folder) if f.endswith(".yaml")) if os.path.isdir(folder) else []
-    return ", ".join(names) or "(none)"
+    return sorted(f[:-5] for f in os.listdir(folder) if f.endswith(".yaml")) if os.path.isdir(folder) else []
+
+
+def _names(kind):
+    return ", ".join(names(kind)) or "(none)"
+
+
+def _first(kind):
+    return (names(kind) or ["NAME"])[0]
+
+
+#: The smallest container width, in Dmax (the largest grain after size_scale): the specimen's box
+#: side and the repose fill cloud's side (the square inscribed in the cylinder, sqrt(2) R). Below
+#: 1 Dmax the loose cloud cannot be drawn at all (YADE would crash); below 2 the "specimen" is a
+#: column of single grains. The smoke profiles use 3.1 (box) and 3.0 (repose).
+MIN_WIDTH_DMAX = 2.0
+
+
+def grain_dmax(params):
+    """Largest grain diameter (m) the run can draw: the target GSD's Dmax x size_scale."""
+    sieve, passing = target_gsd(params)
+    top = next(d for d, p in zip(sieve, passing) if p >= 100.0 - 1e-9)
+    return top * 1e-3 * (get(params, "specimen.size_scale", 1.0) or 1.0)
+
+
+def _check_geometry(params, loc):
+    """The container must hold the GSD (MIN_WIDTH_DMAX); ParamsError naming the key otherwise."""
+    command = params.get("command")
+    dmax = grain_dmax(params)
+    need = MIN_WIDTH_DMAX * dmax
+    how = (f"grains up to Dmax = {dmax * 1e3:.4g} mm (the target GSD's largest sieve x "
+           f"specimen.size_scale {get(params, 'specimen.size_scale', 1.0):g})")
+    side = get(params, "specimen.box_side")
+    if command == "specimen" and _is_number(side) and side < need:
+        raise ParamsError(f"{loc('specimen.box_side')}: specimen.box_side = {side:g} m cannot hold the GSD: "
+                          f"{how} need a box side of at least {MIN_WIDTH_DMAX:g} Dmax = {need:.4g} m")
+    radius = get(params, "repose.cylinder_radius")
+    if command == "repose" and _is_number(radius) and radius > 0 and math.sqrt(2.0) * radius < need:
+        rmin = need / math.sqrt(2.0)
+        raise ParamsError(f"{loc('repose.cylinder_radius')}: repose.cylinder_radius = {radius:g} m cannot hold "
+                          f"the GSD: {how} need a fill square (sqrt(2) R) of at least {MIN_WIDTH_DMAX:g} "
+                          f"Dmax, i.e. a radius of at least {rmin:.4g} m")
+
+
+def _check_finite(node, key, loc):
+    """Every number of the params tree is finite (NaN and inf are refused, naming the key)."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            _check_finite(v, f"{key}.{k}" if key else str(k), loc)
+    elif isinstance(node, (list, tuple)):
+        for i, v in enumerate(node):
+            if isinstance(v, float) and not math.isfinite(v):
+                raise ParamsError(f"{loc(key)}: {key}[{i}] must be a finite number, got {v!r}")
+            if isinstance(v, (dict, list, tuple)):
+                _check_finite(v, key, loc)
+    elif isinstance(node, float) and not math.isfinite(node):
+        raise ParamsError(f"{loc(key)}: {key} must be a finite number, got {node!r}")
 
 
 def validate(params, where=None):
@@ -333,10 +421,12 @@ def validate(params, where=None):
 
     def loc(key):
         w = where.get(key)
-        if w is None and "." in key:
-            w = where.get(key.rsplit(".", 1)[0])
+        while w is None and "." in key:
+            key = key.rsplit(".", 1)[0]
+            w = where.get(key)
         return w or "params"
 
+    _check_finite(params, "", loc)
     for key, (lo, hi, units, lo_incl) in RANGES.items():
         value = get(params, key, _MISSING)
         if value is _MISSING or value is None:
@@ -358,6 +448,7 @@ def validate(params, where=None):
     if cut is not None and cut >= max(g["sieve_mm"]):
         raise ParamsError(f"{loc('specimen.truncate_below_mm')}: specimen.truncate_below_mm = {cut} "
                           f"removes the whole GSD (Dmax {max(g['sieve_mm'])} mm)")
+    _check_geometry(params, loc)
     import effects as eff_mod
     try:
         params["effects"] = eff_mod.validate(params.get("effects") or {})
@@ -388,7 +479,8 @@ def describe_scaling(params):
     if sp.get("size_scale", 1.0) != 1.0:
         parts.append(f"grain sizes x {sp['size_scale']:g}")
     parts.append(f"density scaling x {params['numerics']['density_scaling']:g}, "
-                 f"dt = {params['numerics']['dt_safety']:g} PWaveTimeStep")
+                 f"dt = {params['numerics']['dt_safety']:g} PWaveTimeStep (at most "
+                 f"{params['numerics']['rotational_dt_safety']:g} x the rotational critical step)")
     if sp.get("note"):
         parts.append(str(sp["note"]))
     return f"profile {params['profile']}: " + "; ".join(parts)

@@ -8,7 +8,11 @@ is named by a comment line ``# script: <name>`` (e.g. ``# script: specimen``) or
 by the table file name: the part before the first ``_`` with a trailing ``s`` removed
 (``specimens_quick.table`` -> ``specimen.py``, ``repose_sweep.table`` -> ``repose.py``).
 Run folders: ``runs/<table file name without .table>/<description>/`` (``$SCORIA_RUNS`` replaces
-``runs/`` when set, e.g. by the tests).
+``runs/`` when set, e.g. by the tests). So a description must be a plain folder name (PLAIN_NAME:
+letters, digits and ``_ . , = + -``, not starting with ``.`` or ``-``, at most 200 characters) and
+unique in its table (two rows would write one folder); without a ``description`` column it is
+built as yade-batch does (``col=value,...`` without quotes, ``__line=N__`` appended to repeats).
+A table needs at least one job row and the columns ``sample`` and ``profile`` (check_jobs).
 
 Example
 -------
@@ -25,13 +29,20 @@ class TableError(ValueError):
     """Bad table: the message names the file and line."""
 
 
+#: A description that is a plain folder name (see the module docstring).
+PLAIN_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.,=+-]{0,199}\Z")
+
+#: Columns every job row needs (the yade scripts have no default sample or profile in a table).
+REQUIRED_COLUMNS = ("sample", "profile")
+
+
 def _split(line):
     return line.split("#", 1)[0].split()
 
 
 def parse_table_text(text, name="table"):
     """{line number (1-based): {column: value}} with values evaluated like yade does."""
-    heads, rows = None, {}
+    heads, rows, seen = None, {}, set()
     for lineno, line in enumerate(text.splitlines(), start=1):
         cols = _split(line)
         if not cols:
@@ -52,17 +63,59 @@ def parse_table_text(text, name="table"):
             except Exception as exc:                        # noqa: BLE001 - report any bad value
                 raise TableError(f"{name}:{lineno}: column '{h}': bad value {v!r} ({exc}; quote "
                                  f"strings, e.g. 'sample1')") from None
-        if "description" not in row:
-            row["description"] = ",".join(f"{h}={v}" for h, v in zip(heads, cols))
+        if "description" not in row:     # as yade.utils.TableParamReader builds it
+            desc = ",".join(f"{h}={v}" for h, v in zip(heads, cols)).replace("'", "").replace('"', "")
+            if desc in seen:
+                desc += f"__line={lineno}__"
+            seen.add(desc)
+            row["description"] = desc
         rows[lineno] = row
     if heads is None:
         raise TableError(f"{name}: empty table (no column names)")
     return rows
 
 
+def check_jobs(rows, name="table"):
+    """TableError (one line naming table:line and the column) unless ``rows`` are runnable jobs.
+
+    At least one row; columns ``sample`` and ``profile``; every description a plain folder name
+    (PLAIN_NAME) and unique in the table.
+    """
+    if not rows:
+        raise TableError(f"{name}: no job rows (only the column names): nothing to run")
+    first = rows[min(rows)]
+    for col in REQUIRED_COLUMNS:
+        if col not in first:
+            raise TableError(f"{name}: no column '{col}' (every job needs a {col}; columns: "
+                             f"{' '.join(first)})")
+    seen = {}
+    for line, row in rows.items():
+        desc = row.get("description")
+        if not isinstance(desc, str) or not PLAIN_NAME.match(desc):
+            raise TableError(f"{name}:{line}: column 'description': {desc!r} is not a plain folder "
+                             "name (letters, digits, _ . , = + -; not starting with . or -; at most "
+                             "200 characters): it names the run folder runs/<table>/<description>/")
+        if desc in seen:
+            raise TableError(f"{name}:{line}: column 'description': {desc!r} repeats line "
+                             f"{seen[desc]} (both jobs would write the same run folder)")
+        seen[desc] = line
+
+
+def read_text(path, error=ValueError, what="text file"):
+    """The UTF-8 text of ``path``; ``error`` (one line naming the file) if it cannot be read as
+    text. Shared by the table and params readers."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return fh.read()
+    except UnicodeDecodeError as exc:
+        raise error(f"{path}: not a {what} ({exc.reason} at byte {exc.start})") from None
+    except OSError as exc:
+        raise error(f"{path}: cannot read ({exc.strerror})") from None
+
+
 def parse_table(path):
-    with open(path, encoding="utf-8") as fh:
-        return parse_table_text(fh.read(), name=path)
+    """parse_table_text of the file ``path``; TableError if it cannot be read as text."""
+    return parse_table_text(read_text(path, TableError, "text table"), name=path)
 
 
 def script_of(path):
@@ -100,11 +153,16 @@ def current_row():
         utils.readParamsFromTable(noTableOk=False, unknownOk=True)
     except Exception as exc:                               # noqa: BLE001
         raise TableError(f"{path}:{line}: {exc}") from None
-    raw = parse_table(path)[int(line)]
+    table = parse_table(path)
+    check_jobs(table, path)
+    raw = table[int(line)]
     values = {k: getattr(yade.params.table, k) for k in raw if k != "description" and raw[k] != "*"}
     from yade import O
     try:
         values["description"] = O.tags["description"]
     except (KeyError, IndexError):
         values["description"] = raw["description"]
+    if not PLAIN_NAME.match(str(values["description"])):
+        raise TableError(f"{path}:{line}: column 'description': {values['description']!r} is not a "
+                         "plain folder name")
     return values, f"{path}:{line}", path
