@@ -24,7 +24,15 @@ effects:                     # physical effects (yade_scripts/effects/*.py), app
 
 numerics:
   damping: 0.2               # NewtonIntegrator local (non-viscous) damping; twisting resistance is off
-  dt_safety: 0.4             # dt = dt_safety * PWaveTimeStep (rolling stiffness needs < 0.5)
+  dt_safety: 0.4             # dt = dt_safety * PWaveTimeStep, capped by the rotational bound below
+  # Rotational bound (every stage): dt <= rotational_dt_safety * 2 / omega_rot, omega_rot^2 =
+  # rotational_contacts * k_rot / I of the stiffest grain, k_rot per contact = ks (alpha R1 Rmax +
+  # R1^2) (grain) or 2 ks (alpha + 1) R1^2 (wall), alpha = max(alpha_kr, alpha_ktw) with a moment law.
+  # The P-wave step ignores the rotational springs, which are 3-5 x stiffer for the small grains:
+  # at 0.6 PW a grain between a wall and two large grains spun in a period-2 limit cycle (+-27 rad/s
+  # every step, omega dt = 1.97) that kept a smoke run from settling (issue 19, docs/specimen.md).
+  rotational_dt_safety: 0.8
+  rotational_contacts: 4     # effective contacts acting on one rotation axis (6 contacts x 2/3 axes)
   density_scaling: 1.0       # time-saving device: grain mass and weight x s (= kn / s); dt x sqrt(s)
   unload_steps: 0            # > 0: after a scaled deposit, halve s every this many steps down to 1, settle again
   unload_release_steps: 1000 # side walls frictionless for this many steps after each halving (the elastic

@@ -52,8 +52,11 @@ for conv in ("yade_min", "pfc_effective"):
         z[col] += r
     scene.add_grains(spec, p, centres, RADII)
     scene.set_time_step(p)
+    # the same simulated time whatever caps dt (2500 steps of 0.6 PWaveTimeStep: the fall and landing)
+    from yade import utils
+    n_steps = int(round(2500 * 0.6 * utils.PWaveTimeStep() / O.dt))
     seen, rows = set(), []
-    for step in range(2500):
+    for step in range(n_steps):
         O.step()
         for i in O.interactions:
             s1, s2 = O.bodies[i.id1].shape, O.bodies[i.id2].shape

@@ -178,6 +178,10 @@ def test_hard_limit_fails_loudly_without_export(tmp_path):
                  *TINY, "--set", "equilibrium.max_steps=400", timeout=300)
     assert res.returncode == 3
     assert "NOT settled" in res.stderr and "nothing exported" in res.stderr
+    # the failure explains itself: the grains holding the kinetic energy and their motion
+    line = [x for x in res.stderr.splitlines() if "NOT settled" in x][0]
+    assert "Most kinetic energy: grain " in line and " contacts " in line, line
+    assert any(k in line for k in ("free flight", "translation", "twist about", "rolling")), line
     assert not out.exists()
 
 

@@ -29,7 +29,7 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
 from scene import params as P  # noqa: E402
-from scene import cloud, cylinder, gsd, table  # noqa: E402
+from scene import cloud, cylinder, gsd, outdir, table  # noqa: E402
 
 
 def _args():
@@ -121,6 +121,7 @@ def main():
         params, out_dir, where = _args()
         P.validate(params)
         rep = cylinder.validate_repose(params, where=where)
+        outdir.check(out_dir, "repose", option="--out" if len(sys.argv) >= 3 else f"{where}: run folder")
     except (P.ParamsError, table.TableError, cylinder.ReposeParamsError, OSError, yaml.YAMLError) as exc:
         print(f"error: {exc}".replace("\n", " "), file=sys.stderr, flush=True)
         sys.exit(2)
@@ -182,7 +183,9 @@ def main():
         "gravity": list(scene.GRAVITY),
         "wall_time": float(wall_time),
         "equilibrium": heap_eq,
-        "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_safety=params["numerics"]["dt_safety"]),
+        "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_safety=params["numerics"]["dt_safety"],
+                            dt_rotational_bound=float(params["numerics"]["rotational_dt_safety"]
+                                                      * scene.rotational_time_step(params))),
         "scaling": P.describe_scaling(params),
         "performance": {"particle_steps_per_s": float(particle_steps), "steps": int(O.iter),
                         "run_wall_time": float(wall_time)},
@@ -205,11 +208,13 @@ def main():
             "mu_f": mat["mu_f"], "mu_r": spec.applied.get("rolling_resistance", {}).get("mu_r", 0.0),
         },
     }
-    scene.export_run(out_dir, "repose", params, meta, {int(k): v for k, v in state["walls"].items()})
     title = (f"{os.path.basename(os.path.abspath(out_dir))}: {params['sample']}, profile {params['profile']}, "
              f"mu_f = {mat['mu_f']:g}, mu_r = {meta['repose']['mu_r']:g}, seed {params['seed']}, "
              f"{len(spheres)} spheres; side view")
-    cylinder.render_side_view(pos, rad, os.path.join(out_dir, "heap.png"), title)
+    # heap.png is drawn into the export's staging folder: it is replaced with the rest, complete
+    scene.export_run(out_dir, "repose", params, meta, {int(k): v for k, v in state["walls"].items()},
+                     render=lambda stage: cylinder.render_side_view(pos, rad, os.path.join(stage, "heap.png"),
+                                                                    title))
     print(f"[repose] exported {len(spheres)} spheres to {out_dir}: {O.iter} steps, {O.time:.4g} s "
           f"simulated, {wall_time:.1f} s wall, {particle_steps:.3g} particle-steps/s", flush=True)
 

@@ -21,20 +21,20 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
 from scene import params as P  # noqa: E402
-from scene import cloud, gsd, surface, table  # noqa: E402
+from scene import cloud, gsd, outdir, surface, table  # noqa: E402
 from scene.spec import spec_from_params  # noqa: E402
 
 
 def _args():
-    """(params, out_dir) from the command line or the yade-batch table row."""
+    """(params, out_dir, where) from the command line or the yade-batch table row."""
     if len(sys.argv) >= 3:
         with open(sys.argv[1]) as fh:
-            return yaml.safe_load(fh), sys.argv[2]
+            return yaml.safe_load(fh), sys.argv[2], "--out"
     row, where, path = table.current_row()
     if row is None:
         raise P.ParamsError("usage: yade -n -x specimen.py RESOLVED.yaml OUT_DIR (or run by yade-batch)")
     params = P.resolve("specimen", None, None, table_row=row, table_where=where)
-    return params, table.run_folder(P.ROOT, path, row["description"])
+    return params, table.run_folder(P.ROOT, path, row["description"]), f"{where}: run folder"
 
 
 def build(params, spec):
@@ -65,9 +65,10 @@ def build(params, spec):
 
 def main():
     try:
-        params, out_dir = _args()
+        params, out_dir, where = _args()
         P.validate(params)
-    except (P.ParamsError, table.TableError) as exc:
+        outdir.check(out_dir, "specimen", option=where)     # before any work (the launcher did too)
+    except (P.ParamsError, table.TableError, OSError, yaml.YAMLError) as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
         sys.exit(2)
     from yade import O
@@ -103,6 +104,8 @@ def main():
         "equilibrium": eq,
         "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_deposit=state["dt_deposit"],
                             dt_safety=params["numerics"]["dt_safety"],
+                            dt_rotational_bound=float(params["numerics"]["rotational_dt_safety"]
+                                                      * scene.rotational_time_step(params)),
                             unloaded_to_real_density="final_equilibrium" in state
                             and params["numerics"]["density_scaling"] > 1.0,
                             final_stage=state.get("final_stage"),

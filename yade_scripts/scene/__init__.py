@@ -1,6 +1,6 @@
 """Shared scene code of the yade scripts (specimen.py, repose.py); API in docs/specimen.md.
 
-Pure-Python modules (importable without yade): params, gsd, spec, cloud, surface, table.
+Pure-Python modules (importable without yade): params, gsd, spec, cloud, surface, table, outdir.
 YADE modules (import inside yade only): builder, equilibrium, export. Their main functions are
 also reachable as attributes of this package, loaded on first use, e.g. ``scene.build_engines``.
 
@@ -14,7 +14,7 @@ import importlib
 _LAZY = {
     "grain_material": "builder", "grain_material_for_radius": "builder",
     "wall_material": "builder", "copy_material": "builder", "add_walls_box": "builder", "build_engines": "builder",
-    "add_grains": "builder", "set_time_step": "builder", "rescale_grain_density": "builder", "GRAVITY": "builder",
+    "add_grains": "builder", "set_time_step": "builder", "rotational_time_step": "builder", "rescale_grain_density": "builder", "GRAVITY": "builder",
     "run_to_equilibrium": "equilibrium", "settle": "equilibrium", "NotSettled": "equilibrium", "exit_not_settled": "equilibrium",
     "save_checkpoint": "equilibrium", "load_checkpoint": "equilibrium",
     "criterion_text": "equilibrium",

@@ -11,7 +11,8 @@ Runs inside yade only. The shared scene code of specimen.py and repose.py (docs/
 - ``add_walls_box(lo, hi, mat, thickness)``: floor + 4 side walls (open top); {body id: name}.
 - ``build_engines(spec, params)``: the engine list (gravity -z, local damping).
 - ``add_grains(spec, params, centres, radii)``: the spheres, then ``spec.post_build`` hooks.
-- ``set_time_step(params)``: O.dt = numerics.dt_safety * PWaveTimeStep().
+- ``set_time_step(params)``: O.dt = numerics.dt_safety * PWaveTimeStep(), capped by the
+  rotational springs' critical step (``rotational_time_step``).
 
 Example (inside yade)
 ---------------------
@@ -114,9 +115,53 @@ def add_grains(spec, params, centres, radii):
     return ids
 
 
+def rotational_time_step(params):
+    """Critical time step (s) of the grains' rotational springs, 2 / omega_rot (a priori bound).
+
+    Definition: each grain sphere (radius R1, inertia I = 0.4 m R1^2 at its material's density)
+    has the shear stiffness k1 = young R1 poisson of its material (YADE's Ip2 takes the harmonic
+    mean of the two grains' k: constant ks for the constant-kn grains, 2 ks at a rigid wall). Per
+    contact, k_rot = ks_c (alpha R1 R2 + R1^2): the rolling/twisting spring plus the shear spring's
+    lever, at the stiffest grain partner (R2 = Rmax, ks_c = 2 k1 kp / (k1 + kp), kp the largest k)
+    or at a wall (R2 = R1 as YADE takes it, ks_c = 2 k1); alpha = max(alphaKr, alphaKtw) when grains
+    and walls have the moment law, else 0. omega_rot^2 = numerics.rotational_contacts x k_rot / I,
+    maximised over the grains. YADE's PWaveTimeStep bounds only the translational springs; for the
+    smallest grains the rotational ones are 3-5 x stiffer (omega_rot x PWaveTimeStep = 4.1 on
+    smoke, 4.9 on quick), hence the cap (base.yaml numerics.rotational_dt_safety).
+    """
+    from yade.wrapper import Sphere
+    spheres = [b for b in O.bodies if b is not None and isinstance(b.shape, Sphere)
+               and (b.dynamic or b.isClumpMember)]
+    if not spheres:
+        return float("inf")
+    walls = [b for b in O.bodies if b is not None and not isinstance(b.shape, Sphere) and not b.isClump
+             and b.material is not None]
+    moment = all(getattr(b.material, "momentRotationLaw", False) for b in spheres + walls)
+    k = [b.material.young * b.shape.radius * b.material.poisson for b in spheres]
+    k_p, r_max = max(k), max(b.shape.radius for b in spheres)
+    omega2 = 0.0
+    for b, k1 in zip(spheres, k):
+        r1, mat = b.shape.radius, b.material
+        alpha = max(mat.alphaKr, mat.alphaKtw) if moment else 0.0
+        inertia = 0.4 * (4.0 / 3.0 * math.pi * r1 ** 3 * mat.density) * r1 ** 2
+        k_rot = max(2.0 * k1 * k_p / (k1 + k_p) * (alpha * r1 * r_max + r1 * r1),
+                    2.0 * k1 * (alpha + 1.0) * r1 * r1)
+        omega2 = max(omega2, params["numerics"]["rotational_contacts"] * k_rot / inertia)
+    return 2.0 / math.sqrt(omega2)
+
+
+def bounded_time_step(params, pwave_safety):
+    """(dt, bound): min(pwave_safety x PWaveTimeStep, rotational_dt_safety x rotational_time_step),
+    and which of the two is active ('P-wave' or 'rotational')."""
+    dt_pw = pwave_safety * utils.PWaveTimeStep()
+    dt_rot = params["numerics"]["rotational_dt_safety"] * rotational_time_step(params)
+    return (dt_pw, "P-wave") if dt_pw <= dt_rot else (dt_rot, "rotational")
+
+
 def set_time_step(params):
-    """O.dt = dt_safety * PWaveTimeStep() (set after the grains, and after post_build)."""
-    O.dt = params["numerics"]["dt_safety"] * utils.PWaveTimeStep()
+    """O.dt = min(dt_safety x PWaveTimeStep, the rotational bound) (``bounded_time_step``; set after
+    the grains, after post_build, and again at each density change)."""
+    O.dt = bounded_time_step(params, params["numerics"]["dt_safety"])[0]
     return O.dt
 
 

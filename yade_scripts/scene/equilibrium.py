@@ -40,12 +40,11 @@ class NotSettled(RuntimeError):
 
 def exit_not_settled(exc, checkpoint_dir, out_dir):
     """Fail loudly without exporting: print the reason, drop the checkpoints of the failed run
-    (a rerun must not resume an unsettled state), remove an empty run folder, exit status 3."""
+    (a rerun must not resume an unsettled state), exit status 3. The run folder stays: the user
+    may have made it (the launcher removes a folder it created itself if the run wrote nothing)."""
     print(f"error: {exc}", file=sys.stderr, flush=True)
     if checkpoint_dir:
         shutil.rmtree(checkpoint_dir, ignore_errors=True)
-    if os.path.isdir(out_dir) and not os.listdir(out_dir):
-        os.rmdir(out_dir)
     sys.exit(3)
 
 
@@ -375,7 +374,8 @@ def enter_final_stage(params):
     from yade.wrapper import NewtonIntegrator, PyRunner
     nm = params["numerics"]
     set_wall_friction(params["walls"]["mu"], params["material"]["mu_f"])   # after the unloading
-    O.dt = nm["final_dt_safety"] * utils.PWaveTimeStep()
+    from .builder import bounded_time_step
+    O.dt, bound = bounded_time_step(params, nm["final_dt_safety"])
     gravity = None
     for e in O.engines:
         if isinstance(e, NewtonIntegrator):
@@ -391,7 +391,7 @@ def enter_final_stage(params):
     quench = (f"rattler quench (contactless grains: upward velocity; single contact: twist) "
               f"every {every} steps" if every > 0
               else "no rattler quench")
-    return (f"dt = {nm['final_dt_safety']:g} PWaveTimeStep ({O.dt:.3g} s), local damping "
+    return (f"dt = {nm['final_dt_safety']:g} PWaveTimeStep ({O.dt:.3g} s{'' if bound == 'P-wave' else ', capped by the rotational bound'}), local damping "
             f"{nm['final_damping']:g}, {quench}")
 
 
