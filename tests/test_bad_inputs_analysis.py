@@ -201,7 +201,7 @@ def test_output_checked_before_the_input_is_read(tmp_path, specimen, monkeypatch
 
     def boom(*a, **k):
         raise AssertionError("the input was loaded before the output folder was checked")
-    monkeypatch.setattr(scoria.io, "load_run", boom)
+    monkeypatch.setattr(scoria.io, "load_packing", boom)
     check_refused(tmp_path, ["analyze", specimen, "--out", specimen] + FAST, "also an input")
 
 
@@ -220,8 +220,8 @@ def test_repose_has_its_own_default_folder(tmp_path, heap):
     assert tree(os.path.join(heap, "analysis")) == analysis                 # analyze's result untouched
     data = json.load(open(os.path.join(heap, "repose", "analysis.json")))
     assert abs(data["angle_of_repose_deg"] - 31.0) < 1.5
-    from scoria.compare import load_run
-    run = load_run(heap)                        # compare finds the angle in repose/analysis.json
+    from scoria.runs import load_observables
+    run = load_observables(heap)                        # compare finds the angle in repose/analysis.json
     assert run["values"]["angle_of_repose_deg"] == data["angle_of_repose_deg"]
 
 

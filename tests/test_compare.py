@@ -5,7 +5,8 @@ import os
 import numpy as np
 import pytest
 
-from scoria.compare import compare, load_runs
+from scoria.compare import compare
+from scoria.runs import load_all
 from scoria.history import load_history
 from scoria.measurements import save_measurements, validate
 
@@ -25,7 +26,7 @@ def test_residual_and_chi2_by_hand(tmp_path):
             for k, n in enumerate([0.41, 0.43])]
     obs = validate({"observables": [_obs(name="porosity", value=0.39, sigma=0.01),
                                     _obs(name="coordination_number", value=4.1, sigma=0.05)]})
-    res = compare(obs, load_runs(dirs))
+    res = compare(obs, load_all(dirs))
     # porosity: mean 0.42, seed sd 0.01414, standard error 0.01 -> r = 0.03 / sqrt(0.01^2 + 0.01^2)
     r_n = 0.03 / np.hypot(0.01, np.std([0.41, 0.43], ddof=1) / np.sqrt(2))
     r_c = (4.0 - 4.1) / 0.05          # identical runs: no scatter
@@ -39,7 +40,7 @@ def test_residual_and_chi2_by_hand(tmp_path):
 
 def test_single_run_uses_the_monte_carlo_interval(tmp_path):
     d = make_run(tmp_path, "one", values={"porosity": 0.40, "porosity_ci95": [0.40 - 0.0392, 0.40 + 0.0392]})
-    res = compare(validate({"observables": [_obs(name="porosity", value=0.39, sigma=0.02)]}), load_runs([d]))
+    res = compare(validate({"observables": [_obs(name="porosity", value=0.39, sigma=0.02)]}), load_all([d]))
     assert res["rows"][0]["sigma_sim"] == pytest.approx(0.02, rel=1e-4)
     assert res["rows"][0]["residual"] == pytest.approx(0.01 / np.hypot(0.02, 0.02), rel=1e-4)
     assert "Monte Carlo" in res["rows"][0]["sim_sigma_source"]
@@ -53,7 +54,7 @@ def test_curve_misfit_is_localised_and_missing_observables_listed(tmp_path):
     obs = validate({"observables": [
         _obs(name="gamma_alpha", x=ALPHA, y=truth.tolist(), sigma=0.02, units="1/sr"),
         _obs(name="angle_of_repose_deg", test="repose", value=31.0, sigma=1.5, units="deg")]})
-    res = compare(obs, load_runs([d]))
+    res = compare(obs, load_all([d]))
     loc = res["localisation"]
     assert len(loc) == 2 and all("under-predicted" in s for s in loc)
     assert "[-90, -75]" in loc[0] and "[75, 90]" in loc[1]
@@ -117,6 +118,6 @@ def test_bad_run_folder_is_named(tmp_path):
 def test_whole_specimen_coordination_is_read_from_coordination_all(tmp_path):
     d = make_run(tmp_path, "w", values={"coordination_number": 3.5, "coordination_all": {
         "coordination_number": 2.9, "coordination_number_sigma": 0.05}})
-    run = load_runs([d])[0]
+    run = load_all([d])[0]
     assert run["values"]["coordination_number_all"] == 2.9 and run["sigmas"]["coordination_number_all"] == 0.05
     assert run["values"]["Gs"] == 1.78          # the model input from meta.yaml params material.Gs

@@ -16,7 +16,7 @@ from packings import FINNEY
 from scoria import cli
 from scoria.contacts import coordination, infer_contacts
 from scoria.domain import Box, central_cube
-from scoria.io import load_run
+from scoria.io import load_packing
 from scoria.porosity import porosity_exact, sigma_n_formula
 
 pytestmark = pytest.mark.skipif(not os.path.isfile(FINNEY), reason="Finney data not present")
@@ -56,7 +56,7 @@ def test_finney_cli(finney_run, tmp_path):
 
 
 def test_finney_contacts_grow_with_tolerance_and_cmc_placement(finney_run):
-    p = load_run(finney_run)
+    p = load_packing(finney_run)
     core = np.linalg.norm(p.centres, axis=1) < 0.012
     zs = [coordination(p.n_spheres, infer_contacts(p.centres, p.radii, t), selected=core)["coordination_number"]
           for t in (0.0, 0.01, 0.05)]
@@ -67,7 +67,7 @@ def test_finney_contacts_grow_with_tolerance_and_cmc_placement(finney_run):
     biased = central_cube(p, edge_over_dmax=14)
     assert porosity_exact(p.centres, p.radii, biased) > 0.364 + 0.03
     # inscribed domain: cube of half-edge 10.5 mm lies inside the cluster
-    p2 = load_run(finney_run, domain=Box([-0.0105] * 3, [0.0105] * 3))
+    p2 = load_packing(finney_run, domain=Box([-0.0105] * 3, [0.0105] * 3))
     cmc = central_cube(p2, edge_over_dmax=6)
     n = porosity_exact(p2.centres, p2.radii, cmc)
     assert n == pytest.approx(0.364, abs=0.015)           # smaller cube: larger scatter

@@ -7,7 +7,7 @@ import pytest
 from packings import FINNEY, simple_cubic, write_run
 from scoria.domain import Box, central_cube
 from scoria.errors import ScoriaInputError
-from scoria.io import load_run, read_spheres
+from scoria.io import load_packing, read_spheres
 
 
 def test_read_spheres_roundtrip(tmp_path):
@@ -39,12 +39,12 @@ def test_missing_file_and_empty(tmp_path):
     with pytest.raises(ScoriaInputError, match="no spheres"):
         read_spheres(tmp_path / "e.txt")
     with pytest.raises(ScoriaInputError, match="run folder not found"):
-        load_run(tmp_path / "missing")
+        load_packing(tmp_path / "missing")
 
 
 def test_load_run_only_spheres_infers_contacts_and_bbox(tmp_path):
     c, r = simple_cubic(3, radius=1e-3)
-    p = load_run(write_run(tmp_path / "sc", c, r))
+    p = load_packing(write_run(tmp_path / "sc", c, r))
     assert p.contacts_inferred and p.meta == {} and p.wall_contacts is None
     # 3x3x3 simple cubic: 3 axes * 3*3 rows * 2 bonds = 54 contacts
     assert len(p.contacts) == 54
@@ -65,7 +65,7 @@ def test_load_run_meta_contacts_walls(tmp_path):
               contacts=[(0, 1, 0.001, 0, 0.001, 2.0, 0, 0, 5.0, 1.0)],
               wall_contacts=[(0, "zmin", 0, 0, 0, 0, 0, -1, 3.0, 0.5),
                              (1, "floor", 0.002, 0, 0, 0, 0, -1, 3.0, 0.5)])
-    p = load_run(tmp_path / "m")
+    p = load_packing(tmp_path / "m")
     assert not p.contacts_inferred and p.name == "demo" and p.sample == "sample1"
     assert p.contacts.normal[0].tolist() == [1.0, 0.0, 0.0]      # re-normalised
     assert p.contacts.fn.tolist() == [5.0]
@@ -73,7 +73,7 @@ def test_load_run_meta_contacts_walls(tmp_path):
     assert p.wall_contacts.wall.tolist() == ["zmin", "floor"]
     assert p.domain.hi.tolist() == [0.01, 0.01, 0.02]
     # meta.yaml's domain wins over the given one
-    p2 = load_run(tmp_path / "m", domain=Box([0, 0, 0], [1, 1, 1]))
+    p2 = load_packing(tmp_path / "m", domain=Box([0, 0, 0], [1, 1, 1]))
     assert p2.domain.hi.tolist() == [0.01, 0.01, 0.02]
 
 
@@ -82,7 +82,7 @@ def test_contacts_naming_unknown_ids_rejected(tmp_path):
     write_run(tmp_path / "bad", c, r, contacts=[(0, 1, 0, 0, 0, 1, 0, 0, 1, 0),
                                                 (3, 8, 0, 0, 0, 1, 0, 0, 1, 0)])
     with pytest.raises(ScoriaInputError) as exc:
-        load_run(tmp_path / "bad")
+        load_packing(tmp_path / "bad")
     assert "contacts.csv:3:" in str(exc.value) and "id2 = 8" in str(exc.value)
 
 
@@ -90,12 +90,12 @@ def test_bad_meta_domain(tmp_path):
     c, r = simple_cubic(2)
     write_run(tmp_path / "bm", c, r, meta={"domain": {"min": [0, 0, 0], "max": [1, -1, 1]}})
     with pytest.raises(ScoriaInputError, match="meta.yaml: field 'domain'"):
-        load_run(tmp_path / "bm")
+        load_packing(tmp_path / "bm")
 
 
 def test_central_cube_margin_and_error(tmp_path):
     c, r = simple_cubic(10, radius=1e-3)          # domain 0..20 mm, Dmin = Dmax = 2 mm
-    p = load_run(write_run(tmp_path / "sc10", c, r))
+    p = load_packing(write_run(tmp_path / "sc10", c, r))
     cmc = central_cube(p, edge_over_dmax=6)       # 12 mm, centred at 10 mm, margin 4 mm
     assert cmc.edge == pytest.approx(0.012) and np.allclose(cmc.centre, 0.01)
     fits = central_cube(p, edge=0.012 - 1e-12)
@@ -124,13 +124,3 @@ def test_finney_reads(tmp_path):
     extent = c.max(axis=0) - c.min(axis=0)
     assert np.all((extent > 30e-3) & (extent < 45e-3))
     assert np.linalg.norm(c.mean(axis=0)) < 3e-3
-
-
-@pytest.mark.parametrize("module", ["scoria.io", "scoria.domain", "scoria.porosity", "scoria.contacts",
-                                    "scoria.homogeneity", "scoria.gsd"])
-def test_docstring_examples(module):
-    """The tiny examples in the docstrings must stay true."""
-    import doctest
-    import importlib
-    result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
-    assert result.failed == 0

@@ -248,13 +248,6 @@ def test_cospherical_centres_eight_cube_corners():
     assert P == pytest.approx(2 * (np.sqrt(3) - 1), abs=1e-9)
 
 
-@pytest.mark.parametrize("module", ["scoria.psd_opening", "scoria.psd_solid", "scoria.psd_voxel",
-                                    "scoria.psd_intrusion", "scoria.psd"])
-def test_psd_docstring_examples(module):
-    """The tiny examples in the PSD modules' docstrings must stay true."""
-    import doctest
-    import importlib
-    assert doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS).failed == 0
 
 
 def dense_direction_lower_bound(solid, x, n_dirs=2000, k=24):

@@ -8,9 +8,9 @@ the core of the specimen: porosity of the cube; S3 and coordination of the spher
 centres lie in it; Gamma(alpha) of the contacts whose contact point lies in it. The
 coordination over all spheres is reported too (``coordination_all``).
 
->>> from scoria.io import load_run                              # doctest: +SKIP
+>>> from scoria.io import load_packing                              # doctest: +SKIP
 >>> from scoria.domain import central_cube                      # doctest: +SKIP
->>> p = load_run("runs/sample1_quick"); res = analyze(p, central_cube(p))   # doctest: +SKIP
+>>> p = load_packing("runs/sample1_quick"); res = analyze(p, central_cube(p))   # doctest: +SKIP
 """
 import math
 import sys

@@ -29,23 +29,9 @@ import numpy as np
 
 from .errors import ScoriaInputError
 from .repose import measure_run
+from .runs import find_run_folders
 
 PAPER_CHOICE = (0.7, 0.6)      # mu_f, mu_r adopted by the paper (section 3)
-
-
-def find_runs(sweep_dir):
-    """Export folders (holding spheres.txt and meta.yaml) under ``sweep_dir``, sorted."""
-    sweep_dir = os.fspath(sweep_dir)
-    if not os.path.isdir(sweep_dir):
-        raise ScoriaInputError(f"{sweep_dir}: sweep folder not found")
-    runs = []
-    for root, dirs, files in os.walk(sweep_dir):
-        dirs[:] = sorted(d for d in dirs if d != "analysis" and not d.startswith("."))
-        if "spheres.txt" in files and "meta.yaml" in files:
-            runs.append(root)
-    if not runs:
-        raise ScoriaInputError(f"{sweep_dir}: no run folders (with spheres.txt and meta.yaml) in it")
-    return runs
 
 
 def collect(sweep_dir, progress=None):
@@ -57,7 +43,7 @@ def collect(sweep_dir, progress=None):
     A run whose meta.yaml lacks mu_f or mu_r is bad input (error naming the file).
     """
     from .progress import Progress
-    folders = find_runs(sweep_dir)
+    folders = find_run_folders(sweep_dir)
     prog = progress if progress is not None else Progress(len(folders), "measuring heaps", "runs")
     runs, excluded = [], []
     for folder in folders:

@@ -445,8 +445,8 @@ def _effect_diff(effects, base):
 
 def _rows(runs):
     """Runs as replicates: row i holds the i-th run (by seed) of every (test, sample) group."""
-    from .compare import group_runs
-    groups = group_runs(runs)
+    from .runs import group_by_test
+    groups = group_by_test(runs)
     n = min(len(g) for g in groups.values())
     ordered = {k: sorted(g, key=lambda r: (r["seed"] is None, r["seed"], r["id"])) for k, g in groups.items()}
     return [[ordered[k][i] for k in sorted(ordered)] for i in range(n)]
@@ -454,10 +454,11 @@ def _rows(runs):
 
 def _vector(observables, row):
     """Measured and simulated point vectors of one replicate (a list of runs, one per group)."""
-    from .compare import group_runs, simulated_points
-    groups = group_runs(row)
+    from .compare import simulated_points
+    from .runs import group_by_test
+    groups = group_by_test(row)
     sim, meas, sigma, labels, names = [], [], [], [], []
-    from .measurements import key_label, observable_key
+    from .observables import key_label, observable_key
     for obs in observables:
         pts = simulated_points(obs, groups.get((obs["test"], obs["sample"])))
         if isinstance(pts, str):
@@ -488,7 +489,7 @@ def _extra_vector(row, measured):
 
 
 def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
-    """:func:`diagnose_arrays` on run folders (as loaded by :func:`scoria.compare.load_runs`).
+    """:func:`diagnose_arrays` on run folders (as loaded by :func:`scoria.runs.load_all`).
 
     The baseline runs must share one effect set; each plan run must differ from it by one
     effect (added) or one parameter (changed); plan runs identical to the baseline join it.
@@ -607,9 +608,9 @@ def plan_tables(observables, baseline_runs, candidates, seeds=None):
     and each candidate at each strength at each seed (the baseline's seeds, so that differences
     are paired: same initial cloud). Returns ``({test: text}, n_simulations)``.
     """
-    from .compare import group_runs
+    from .runs import group_by_test
     from .errors import ScoriaInputError
-    groups = group_runs(baseline_runs)
+    groups = group_by_test(baseline_runs)
     needed = sorted({(o["test"], o["sample"]) for o in observables if (o["test"], o["sample"]) in groups})
     if not needed:
         raise ScoriaInputError("--baseline: no baseline run has the test and sample of any measurement")

@@ -6,7 +6,7 @@ present; otherwise contacts are inferred from geometry (relative gap tolerance, 
 :data:`scoria.contacts.DEFAULT_CONTACT_TOLERANCE` = 0.01) and the domain is the given one
 or the spheres' bounding box.
 
->>> p = load_run("runs/sample1_quick")                     # doctest: +SKIP
+>>> p = load_packing("runs/sample1_quick")                     # doctest: +SKIP
 >>> p.centres.shape, p.dmax, len(p.contacts)               # doctest: +SKIP
 """
 import csv
@@ -19,7 +19,7 @@ from .contacts import DEFAULT_CONTACT_TOLERANCE, ContactSet, infer_contacts
 from .domain import Box
 from .errors import ScoriaInputError
 
-__all__ = ["read_spheres", "read_contacts", "read_wall_contacts", "read_meta", "load_run",
+__all__ = ["read_spheres", "read_contacts", "read_wall_contacts", "read_meta", "load_packing",
            "Packing", "ContactSet", "DEFAULT_CONTACT_TOLERANCE"]
 
 #: meta.yaml ``format_version`` values this scoria reads (docs/contracts.md); a missing one is
@@ -230,7 +230,7 @@ def read_meta(path):
 
 def check_meta(meta, path):
     """The meta.yaml keys scoria relies on: known ``format_version`` and ``kind``, and
-    ``n_spheres`` a whole number (compared with spheres.txt by :func:`load_run`)."""
+    ``n_spheres`` a whole number (compared with spheres.txt by :func:`load_packing`)."""
     version = meta.get("format_version", 1)
     if isinstance(version, bool) or version not in META_FORMAT_VERSIONS:
         raise ScoriaInputError(f"{path}: field 'format_version': {version!r} is not supported (this scoria "
@@ -270,7 +270,7 @@ class Packing:
     centres : (N, 3) m.  radii : (N,) m.  dmin, dmax : 2 min(r), 2 max(r) (m).
     name : run name (meta ``name`` or the folder name).  sample : meta ``sample`` or None.
     path : the folder.  meta : dict ({} without meta.yaml).
-    domain : Box: meta ``domain``, else the domain given to :func:`load_run`, else the
+    domain : Box: meta ``domain``, else the domain given to :func:`load_packing`, else the
         spheres' bounding box (extent of the spheres, centre +- radius); ``domain_source``
         says which ("meta.yaml", "given", "bounding box").
     contacts : ContactSet of sphere-sphere contacts (contacts.csv, else inferred).
@@ -317,7 +317,7 @@ class Packing:
         return 2.0 * float(self.radii.max())
 
 
-def load_run(run_dir, domain=None, contact_tolerance=None):
+def load_packing(run_dir, domain=None, contact_tolerance=None):
     """Load an export folder into a :class:`Packing`.
 
     Parameters

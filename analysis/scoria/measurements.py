@@ -34,6 +34,8 @@ import yaml
 
 from .atomic import write_text
 from .errors import ScoriaInputError
+from .observables import (CURVES, OBSERVABLES, SCALARS, VALUE_RANGES, expected_units,  # noqa: F401
+                          key_label, observable_key, simulated_statistic)
 
 FORMAT_VERSION = 1
 #: First line of every file :func:`save_measurements` writes (how an earlier output is recognised).
@@ -41,52 +43,7 @@ HEADER = "# scoria measurements file"
 TESTS = ("specimen", "repose")
 KINDS = ("laboratory", "reference_simulation", "synthetic")
 
-#: Scalar observables: analysis-JSON key -> (units, key of its uncertainty sibling or None).
-SCALARS = {
-    "porosity": ("1", "porosity_ci95"),
-    "coordination_number": ("1", None),
-    "coordination_number_no_rattlers": ("1", None),
-    "coordination_number_with_walls": ("1", None),
-    # all spheres of the specimen, not only the cmc: analysis JSON coordination_all.coordination_number
-    "coordination_number_all": ("1", None),
-    "fabric_anisotropy": ("1", None),
-    "psd_mean_over_dmax": ("1", None),
-    "psd_median_over_dmax": ("1", None),
-    "cmc_edge_over_dmax": ("1", None),
-    "S3": ("1/m", None),
-    "sigma_n_empirical": ("1", None),
-    "angle_of_repose_deg": ("deg", "angle_of_repose_ci95"),
-    "heap_height": ("m", None),
-    "heap_base_diameter": ("m", None),
-    # A model input rather than an output: compared with the grain density the run used
-    # (meta.yaml params material.density / 1000 kg/m^3), a check that the model matches the lab.
-    "Gs": ("1", None),
-}
-
-#: Curve observables: analysis-JSON key -> (x key, y key, x units, y units).
-CURVES = {
-    "gamma_alpha": ("alpha_deg", "gamma", "deg", "1/sr"),
-    "gsd": ("sieve_mm", "passing_sim", "mm", "%"),
-    "homogeneity": ("z_over_dmin", "grains_per_area", "1", "1/m^2"),
-    "psd": ("p", "F3V", "m", "1"),
-    "intrusion": ("p", "volume_fraction", "m", "1"),
-}
-
-OBSERVABLES = tuple(SCALARS) + tuple(CURVES)
 _REQUIRED = ("name", "test", "sample", "sigma", "units", "kind", "source")
-
-#: Physical range of the values (scalars) or y (curves) where the observable has one: a value
-#: outside is a unit or typing error (porosity 41 is a percentage, not a fraction).
-VALUE_RANGES = {
-    "porosity": (0.0, 1.0), "coordination_number": (0.0, None),
-    "coordination_number_no_rattlers": (0.0, None), "coordination_number_with_walls": (0.0, None),
-    "coordination_number_all": (0.0, None), "fabric_anisotropy": (0.0, None),
-    "psd_mean_over_dmax": (0.0, None), "psd_median_over_dmax": (0.0, None),
-    "cmc_edge_over_dmax": (0.0, None), "S3": (0.0, None), "sigma_n_empirical": (0.0, None),
-    "angle_of_repose_deg": (0.0, 90.0), "heap_height": (0.0, None), "heap_base_diameter": (0.0, None),
-    "Gs": (0.0, None), "gamma_alpha": (0.0, None), "gsd": (0.0, 100.0), "homogeneity": (0.0, None),
-    "psd": (0.0, 1.0), "intrusion": (0.0, 1.0),
-}
 
 #: Where the sample names live: params/samples/<name>.yaml of the suite (beside analysis/).
 SAMPLES_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
@@ -101,13 +58,6 @@ def known_samples():
     return sorted(f[:-5] for f in os.listdir(SAMPLES_DIR) if f.endswith(".yaml"))
 
 
-def expected_units(name):
-    """``(units, x_units)`` of observable ``name`` from the catalogue (x_units None for scalars)."""
-    if name in CURVES:
-        return CURVES[name][3], CURVES[name][2]
-    return SCALARS[name][0], None
-
-
 def _check_range(name, values, where, field):
     lo, hi = VALUE_RANGES.get(name, (None, None))
     for k, v in enumerate(values):
@@ -116,16 +66,6 @@ def _check_range(name, values, where, field):
             span = f"[{lo:g}, {hi:g}]" if hi is not None else f">= {lo:g}"
             raise ScoriaInputError(f"{where}: field '{field}'{at}: {v:g} is outside the range of "
                                    f"{name} ({span} {expected_units(name)[0]})")
-
-
-def observable_key(entry):
-    """The identity of an observable: ``(name, test, sample)``, e.g. ``('porosity', 'specimen', 'sample1')``."""
-    return (entry["name"], entry["test"], entry["sample"])
-
-
-def key_label(key):
-    """Human label of an observable key, e.g. ``'porosity [specimen sample1]'``."""
-    return f"{key[0]} [{key[1]} {key[2]}]"
 
 
 def _entry_lines(text):
@@ -348,11 +288,11 @@ def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skippe
     (the scatter of one specimen, what a laboratory repeat would show) or, for a single run, its
     Monte Carlo sigma; then noise is added.
     """
-    from .compare import group_runs, load_runs   # compare reads run folders; imported late (no cycle)
-    runs = load_runs(run_dirs)
+    from .runs import group_by_test, load_all
+    runs = load_all(run_dirs)
     rng = np.random.default_rng(seed)
     out = []
-    for (test, sample), group in sorted(group_runs(runs).items()):
+    for (test, sample), group in sorted(group_by_test(runs).items()):
         ids = ", ".join(r["id"] for r in group)
         for name in OBSERVABLES:
             if (names and name not in names) or (not names and name == "Gs"):
@@ -395,27 +335,3 @@ def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skippe
     return out
 
 
-def simulated_statistic(group, name):
-    """Mean and uncertainty of observable ``name`` over a group of runs of one test and sample.
-
-    Returns ``(x, mean, scatter, sigma_of_mean)`` (``x`` is None for scalars) or None when no run
-    of the group has the observable. ``scatter`` is the seed-to-seed standard deviation when
-    there are >= 2 runs, else the run's own Monte Carlo sigma (0 if it has none); the uncertainty
-    of the mean is ``scatter / sqrt(n)`` (for one run: its Monte Carlo sigma).
-    """
-    values = [r["values"][name] for r in group if name in r["values"]]
-    if not values:
-        return None
-    if name in CURVES:
-        x = np.asarray(values[0][0], float)
-        ys = np.array([np.interp(x, np.asarray(v[0], float), np.asarray(v[1], float)) for v in values])
-    else:
-        x = None
-        ys = np.array(values, float)
-    mean = ys.mean(axis=0)
-    if len(ys) >= 2:
-        scatter = ys.std(axis=0, ddof=1)
-        return x, mean, scatter, scatter / math.sqrt(len(ys))
-    mc = [r["sigmas"].get(name, 0.0) for r in group if name in r["values"]][0]
-    scatter = np.broadcast_to(np.asarray(mc, float), mean.shape).copy() if x is not None else float(mc)
-    return x, mean, scatter, scatter

@@ -25,7 +25,7 @@ Example
 -------
 >>> import numpy as np
 >>> from scoria.repose import synthetic_cone, angle_of_repose
->>> c, r = synthetic_cone(31.0, base_radius=0.1, grain_radius=0.004, seed=1)
+>>> c, r = synthetic_cone(31.0, base_radius=0.1, grain_radius=0.0015, seed=1)
 >>> res = angle_of_repose(c, r, floor_z=0.0, axis_xy=(0.0, 0.0))
 >>> abs(res["angle_of_repose_deg"] - 31.0) < 1.0
 True
@@ -136,7 +136,7 @@ def angle_of_repose(centres, radii, floor_z, axis_xy=None, n_sectors=8, ring_wid
     ``heap_base_diameter`` (m), and details (``cone_fit``, ``height_diameter``,
     ``sectors``, ``axis_xy``, ``n_surface_points``, ...).
 
-    >>> c, r = synthetic_cone(40.0, 0.08, 0.004, seed=2)
+    >>> c, r = synthetic_cone(40.0, 0.08, 0.002, seed=2)
     >>> round(angle_of_repose(c, r, 0.0, (0, 0))["angle_of_repose_deg"])
     40
     """

@@ -64,8 +64,8 @@ def diameter_at(sizes_mm, passing_percent, percent):
 def coefficients(sizes_mm, passing_percent):
     """Dict with Dmin, D10, D30, D60, Dmax (mm), Cu and Cc of a sieve curve.
 
-    >>> c = coefficients([1.0, 10.0], [0.0, 100.0]); round(c["Cu"], 3)
-    3.981
+    >>> c = coefficients([1.0, 10.0], [0.0, 100.0]); round(c["D60"], 3), round(c["Cu"], 3)
+    (3.981, 3.162)
     """
     d, p = check_curve(sizes_mm, passing_percent)
     d10, d30, d60 = (diameter_at(d, p, x) for x in (10.0, 30.0, 60.0))

@@ -104,7 +104,7 @@ def add_domain_cmc_arguments(p):
 def load_packing_and_cmc(args, contact_tolerance=None):
     """The packing of ``args.run_dir`` and its cmc from the options of :func:`add_domain_cmc_arguments`."""
     from ..domain import Box, central_cube
-    from ..io import check_box, load_run
+    from ..io import check_box, load_packing
 
     domain = None
     if args.domain is not None:
@@ -113,7 +113,7 @@ def load_packing_and_cmc(args, contact_tolerance=None):
         except ValueError as exc:
             raise ScoriaInputError(f"--domain: {exc}") from None
         check_box(domain, "--domain")
-    packing = load_run(args.run_dir, domain=domain, contact_tolerance=contact_tolerance)
+    packing = load_packing(args.run_dir, domain=domain, contact_tolerance=contact_tolerance)
     if args.cmc_edge_fit:
         cmc = central_cube(packing, edge="fit", centre=args.cmc_centre)
         if not getattr(args, "quiet", False):

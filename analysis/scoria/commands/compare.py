@@ -6,7 +6,8 @@ file is only ever appended to, and only when it is a history file already (or ne
 import os
 
 from ..atomic import write_json
-from ..compare import append_history, compare, history_record, load_runs, report_text, residual_figure
+from ..compare import append_history, compare, history_record, report_text, residual_figure
+from ..runs import load_all
 from ..errors import ScoriaInputError
 from ..measurements import load_measurements
 from ..outputs import check_file, check_folder, staged_folder
@@ -42,7 +43,7 @@ def run(args):
             raise ScoriaInputError(f"--history {args.history}: lies inside --out {args.out}, "
                                    "which is replaced whole: keep the history outside it")
     obs = load_measurements(args.measurements)
-    runs = load_runs(args.run_dirs)
+    runs = load_all(args.run_dirs)
     result = compare(obs, runs)
     record = history_record(result, runs, args.measurements)
     with staged_folder(args.out, "compare", inputs=inputs) as tmp:

@@ -10,7 +10,7 @@ import os
 import re
 
 from ..atomic import write_json, write_text
-from ..compare import load_runs
+from ..runs import load_all
 from ..diagnose import LIBRARY, as_json, diagnose_runs, parse_candidate, plan_tables, report_lines
 from ..errors import ScoriaInputError
 from ..measurements import load_measurements
@@ -66,7 +66,7 @@ def run(args):
         parse_candidate(text)
     _check_outputs(args, inputs)
     obs = load_measurements(args.measurements)
-    baseline = load_runs(args.baseline)
+    baseline = load_all(args.baseline)
     cands = _candidates(args, baseline[0]["effects"])
     if args.plan:
         tables, total = plan_tables(obs, baseline, cands, args.seeds)
@@ -85,7 +85,7 @@ def run(args):
         dirs.extend(found)
     if not dirs:
         raise ScoriaInputError("give --plan DIR to write the runs needed, or --runs/--runs-from to collect them")
-    plan = load_runs(dirs)
+    plan = load_all(dirs)
     wanted = {n for n, _, _ in cands}
     result = diagnose_runs(obs, baseline, plan, candidates=wanted if args.candidate else None)
     for line in report_lines(result):
