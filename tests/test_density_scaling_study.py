@@ -1,4 +1,4 @@
-"""The harmlessness test of the density-scaling study (yade_scripts/studies/density_scaling_study.py):
+"""The harmlessness test of the density-scaling study (studies/density_scaling_study.py):
 'within scatter' = |mean difference| <= 2 standard errors of the difference, each group with its
 own number of seeds, and a single-seed group borrowing the other group's seed scatter."""
 import math
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "yade_scripts", "studies"))
+sys.path.insert(0, os.path.join(ROOT, "studies"))
 sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
 
 import density_scaling_study as study  # noqa: E402

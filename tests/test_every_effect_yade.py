@@ -8,7 +8,7 @@ that the run differs from the paper's model. This is the test that would have ca
 crash of issue 19 (a clump body counted as a wall at the unloading).
 
 Assertions hold for any trajectory: exit 0 and a complete export are what the settling study
-(yade_scripts/studies/settling_study.py, docs/specimen.md: every effect at default and range ends,
+(studies/settling_study.py, docs/specimen.md: every effect at default and range ends,
 both samples, 4 seeds each, all settled) shows for every seed; the porosity bound [0.25, 0.75] is
 physical (any static packing of these spheres), far outside the measured 0.43-0.49 of smoke runs.
 Cost: one smoke run per effect (~20-40 s each).

@@ -19,7 +19,7 @@ cohesion (15 kPa, seeds 13, 14) diagnosed with rolling resistance as the only ca
 no confident match).
 
 Cost: 18 smoke simulations (4 baseline + 2 hidden data + 2 + 2 controls + 4 plan + 4 rerun), 8 of
-them for the diagnosis, run two at a time by yade_scripts/studies/model_error_loop_study.py:
+them for the diagnosis, run two at a time by studies/model_error_loop_study.py:
 558 s measured with other jobs on the 2 cores (docs/model_error_loop.md).
 """
 import os
@@ -29,7 +29,7 @@ import sys
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "yade_scripts", "studies"))
+sys.path.insert(0, os.path.join(ROOT, "studies"))
 pytestmark = [pytest.mark.yade, pytest.mark.slow]
 
 HIDDEN_MU_R = 0.5                # the study's default hidden effect rolling_resistance.mu_r=0.5

@@ -17,7 +17,7 @@ sd_ref^2/n_ref) (the 95 % scatter of a difference of means) -- printed with the 
 prints the particle-steps/s and wall time.
 
 Run (one yade at a time; resumable: finished runs are reused):
-    /usr/bin/python3 yade_scripts/studies/density_scaling_study.py [--seeds 1 2 3 4 5]
+    /usr/bin/python3 studies/density_scaling_study.py [--seeds 1 2 3 4 5]
         [--scalings 300] [--unload-steps 5000 0] [--sample sample1]
 Results: runs/studies/density_scaling/summary.json and the printed table.
 """
@@ -30,7 +30,7 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "yade_scripts"))
 
 from scene import packing  # noqa: E402
 from scene.params import ROOT  # noqa: E402

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The model-error loop end to end: hidden effect -> compare -> diagnose -> add the effect -> compare.
 
-    python3 yade_scripts/studies/model_error_loop_study.py --profile quick --out runs/model_error_loop_quick
+    python3 studies/model_error_loop_study.py --profile quick --out runs/model_error_loop_quick
 
 Synthetic measurements are made by the suite's own specimen script with an effect the baseline
 (the bare linear contact with sliding friction) lacks, rolling resistance mu_r 0.5, plus noise
@@ -27,7 +27,7 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
 
 #: Observables the smoke and quick specimens give robustly (sample 1): the cmc porosity and the

@@ -3,7 +3,7 @@
 
 Runs under /usr/bin/python3 (never imports yade; it drives the launcher):
 
-    python3 yade_scripts/studies/bench_repose.py [--skip-single] [--skip-sweep] [--out FILE]
+    python3 studies/bench_repose.py [--skip-single] [--skip-sweep] [--out FILE]
 
 Measures (written to FILE, default runs/bench/bench_repose.json, and printed):
   * one ``quick`` run (sample 1, mu_f 0.7, mu_r 0.6): wall time (s), grains, steps, simulated
@@ -23,7 +23,7 @@ import time
 
 import yaml
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCH = os.path.join(ROOT, "yade_scripts", "launch.py")
 TABLE = os.path.join(ROOT, "params", "batch", "repose_sweep_reduced.table")
 

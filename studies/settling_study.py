@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Does every shipped model settle? Smoke specimens of both samples over many seeds, per model.
 
-    python3 yade_scripts/studies/settling_study.py --out runs/studies/settling [--seeds 20] [--effect-seeds 4]
+    python3 studies/settling_study.py --out runs/studies/settling [--seeds 20] [--effect-seeds 4]
 
 Models: the paper's (params/base.yaml as shipped), the bare linear contact (``--no-effect
 rolling_resistance``), and every library effect (yade_scripts/effects/) on the paper's model at
@@ -24,7 +24,7 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
 LAUNCH = os.path.join(ROOT, "yade_scripts", "launch.py")
 YADE_PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The margins of tests/test_specimen_yade.py over many seeds: what a smoke specimen gives.
 
-    python3 yade_scripts/studies/specimen_margins_study.py runs/studies/settling/runs/paper-*
+    python3 studies/specimen_margins_study.py runs/studies/settling/runs/paper-*
 
 For each exported smoke run (folders with meta.yaml) the quantities test_specimen_yade asserts on
 simulated outcomes: core porosity (inset 2 Dmin), floor load over the real weight, largest
@@ -18,7 +18,7 @@ import sys
 
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
 
 from scene import gsd, packing  # noqa: E402
@@ -43,6 +43,10 @@ def measure(folder):
 
 
 def main(argv):
+    import argparse
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("folders", nargs="+", help="exported smoke run folders (globs allowed)")
+    argv = ap.parse_args(argv).folders
     folders = [f for a in argv for f in sorted(glob.glob(a)) if os.path.isfile(os.path.join(f, "meta.yaml"))]
     if not folders:
         print("error: no exported run folders (with meta.yaml) given", file=sys.stderr)
