@@ -4,7 +4,7 @@
 # Time-saving device (docs/specimen.md): deposit with density scaling x 300 and dt = 0.6 PWaveTimeStep,
 # then unload gradually to the real density (s halved every 5000 steps, dt following, walls frictionless
 # for the first 1000 steps of each halving) and settle again at the real density (base.yaml final stage).
-# yade_scripts/studies/density_scaling_study.py on this profile (5 seeds): porosity, coordination
+# studies/density_scaling_study.py on this profile (5 seeds): porosity, coordination
 # number, mean contact force and wall loads within the seed scatter of unscaled runs (s = 1, dt = 0.4
 # PWaveTimeStep). Scaling WITHOUT the unloading (unload_steps: 0) raises the coordination number by ~6 %
 # (beyond the scatter), and unloading against friction walls leaves the floor at ~70 x the weight.
