@@ -116,7 +116,7 @@ def check_refused(tree, run, args, *words, setup=None):
 def test_out_is_a_regular_file_is_refused_and_kept(env):
     tree, run = env
     (tree / "results.txt").write_text("my results\n")
-    line = check_refused(tree, run, SPECIMEN + ["--out", "results.txt"], "--out results.txt", "is a file")
+    check_refused(tree, run, SPECIMEN + ["--out", "results.txt"], "--out results.txt", "is a file")
     assert (tree / "results.txt").read_text() == "my results\n"
     assert not [p for p in os.listdir(tree) if p.startswith(".")], "nothing hidden beside it"
 

@@ -4,8 +4,8 @@ import os
 import numpy as np
 import pytest
 
-from scoria.diagnose import diagnose_arrays, parse_candidate, plan_tables
-from scoria.measurements import load_measurements, save_measurements
+from scoria.diagnose import diagnose_arrays, parse_candidate
+from scoria.measurements import save_measurements
 
 from model_error_fixtures import make_run, run_scoria
 

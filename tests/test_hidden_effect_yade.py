@@ -81,7 +81,7 @@ def test_diagnose_recovers_the_hidden_strength_within_its_stated_uncertainty(loo
 
 def test_adding_the_fitted_effect_brings_chi2_per_dof_below_2(loop):
     assert "second" in loop, f"the loop stopped: {loop['summary'].get('stopped')}"
-    first, second = loop["first"], loop["second"]
+    second = loop["second"]
     assert second["chi2_per_dof"] < 2 and not second["fails"], second
     assert second["effects"]["rolling_resistance"]["mu_r"] > 0
     from scoria.history import load_history

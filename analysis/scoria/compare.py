@@ -18,14 +18,12 @@ the stretches where |r| > 2 are reported ("gamma_alpha under-predicted for alpha
 """
 import datetime
 import json
-import math
 import os
 
 import numpy as np
 from scipy import stats
 
-from .errors import ScoriaInputError
-from .observables import CURVES, SCALARS, key_label, observable_key, simulated_statistic
+from .observables import CURVES, key_label, observable_key, simulated_statistic
 from .runs import group_by_test
 
 #: p-value below which a model is declared inconsistent with the measurements.

@@ -56,7 +56,6 @@ class SolidDistance:
         n = len(pts)
         best = np.full(n, np.inf)
         arg = np.zeros(n, dtype=np.int64)
-        rows = np.arange(n)
         # First guess: the nearest centre of every class.
         for ids, tree, _ in self.classes:
             d, j = tree.query(pts, k=1, workers=self.workers)
