@@ -18,6 +18,16 @@ fitted mu_r (4 seeds), compare (chi2/dof < 2). Controls: data made by the baseli
 cohesion (15 kPa, seeds 13, 14) diagnosed with rolling resistance as the only candidate (diagnose:
 no confident match).
 
+Robust to other trajectories (issue 19): another CPU follows another trajectory, which another
+seed set stands in for. ``python3 studies/model_error_loop_study.py --profile smoke --out
+runs/studies/loop_robustness --seed-offsets 100,200,300`` (every seed + 100, 200, 300; 2026-12-16,
+code of this test) gave, for the quantities asserted below: baseline chi2/dof 34.3 / 34.0 / 42.5
+(bound > 3); hidden data: verdict match, rolling resistance first, mu_r 0.33 / 0.65 / 0.35 with
+95 % intervals [0.20, 1.0] / [0.25, 1.0] / [0.27, 1.0] (all hold the truth 0.5); after adding the
+fitted effect chi2/dof 0.26 / 0.13 / 1.19 (bound < 2: the tightest margin); null control
+nothing_missing x 3; outside control not_in_library / not_in_library / nothing_missing (bound:
+not a match).
+
 Cost: 18 smoke simulations (4 baseline + 2 hidden data + 2 + 2 controls + 4 plan + 4 rerun), 8 of
 them for the diagnosis, run two at a time by studies/model_error_loop_study.py:
 558 s measured with other jobs on the 2 cores (docs/model_error_loop.md).

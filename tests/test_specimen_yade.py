@@ -27,6 +27,18 @@ TINY = ["--set", "specimen.box_side=0.05", "--set", "specimen.target_height=0.05
 
 @pytest.mark.parametrize("sample", ["sample1", "sample2"])
 def test_smoke_specimen(smoke_specimen, sample):
+    """The export contract and the simulated outcomes of a smoke specimen (seed 1).
+
+    The bounds on simulated numbers hold for other trajectories (issue 19: another CPU follows
+    another one), measured over seeds 11-30 of both samples with the code of this test
+    (``python3 studies/specimen_margins_study.py "runs/studies/settling/runs/paper-*"`` after
+    ``python3 studies/settling_study.py --first-seed 11``; min / mean / max, sd):
+    core porosity 0.426 / 0.448 / 0.483 (sd 0.014) and 0.432 / 0.453 / 0.486 (0.015), bound
+    [0.38, 0.53] (>= 3.2 sd each side); floor load over the weight 0.948 / 0.981 / 1.062 (0.025)
+    and 0.959 / 0.989 / 1.040 (0.021), bound [0.85, 1.2] (>= 5 sd; the failure it guards against,
+    a wedged packing, gave 70 x); largest GSD deviation 0.85 percentage points, bound 3; largest
+    relative overlap 5e-5, bound 0.01.
+    """
     folder = smoke_specimen(sample)
     run = packing.read_run(folder)
     s, meta = run["spheres"], run["meta"]
@@ -78,7 +90,7 @@ def test_smoke_specimen(smoke_specimen, sample):
     assert z > 0
     dmin = 2 * r.min()
     n, ci = packing.core_porosity(run, inset=2 * dmin)
-    assert 0.30 <= n <= 0.50, n
+    assert 0.38 <= n <= 0.53, n
     eq = meta["equilibrium"]
     assert eq["met"] is True
     # the skeleton bound belongs to an unscaled run's hand-over only (docs/contracts.md)
@@ -100,7 +112,7 @@ def test_smoke_specimen(smoke_specimen, sample):
     # the floor carries the grains' real weight: not less (wall friction takes some, as in an
     # unscaled deposit: 0.96-1.03) and not a locked-in multiple of it (the density-scaled deposit
     # unloaded against friction walls left the floor at ~70 x the weight; docs/specimen.md)
-    assert 0.85 <= packing.wall_loads(run)["floor"] <= 1.1
+    assert 0.85 <= packing.wall_loads(run)["floor"] <= 1.2
     # the VTU opens: one point per sphere with its radius
     root = ET.parse(os.path.join(folder, "specimen.vtu")).getroot()
     piece = root.find("UnstructuredGrid/Piece")

@@ -287,11 +287,16 @@ def _twist_quench(grains):
 
 
 def twist_is_unresisted():
-    """True when the grains' contacts have no moment law (the bare contact, cohesion or wall
-    friction without rolling/twisting resistance): nothing opposes a spin about a contact normal."""
+    """True when nothing opposes a spin about a grain contact's normal: the grains have no moment
+    law (the bare contact, cohesion or wall friction without rolling/twisting resistance), or a
+    twisting strength etaTwist of 0 (YADE caps the twisting moment at min(etaTwist R) Fn = 0;
+    a negative etaTwist, the default, is an uncapped elastic twist spring). Measured: with
+    twisting_resistance.eta_twist = 0 a smoke run of sample 2 (seed 11) held Ek ratio 1.35e-5 in
+    grains spinning on one contact until the hard limit (docs/specimen.md)."""
     mats = {b.material.id: b.material for b in O.bodies
             if b is not None and b.dynamic and isinstance(b.shape, Sphere) and b.material is not None}
-    return any(not getattr(m, "momentRotationLaw", False) for m in mats.values())
+    return any(not getattr(m, "momentRotationLaw", False) or getattr(m, "etaTwist", -1.0) == 0.0
+               for m in mats.values())
 
 
 def install_twist_quench(params):
