@@ -8,7 +8,7 @@ import os
 import sys
 
 from .. import options
-from .analyze import MAX_PSD_POINTS, psd_points
+from ._shared import MAX_PSD_POINTS, psd_points
 
 EPILOG = """\
 P(x) is the diameter of the largest void ball containing the void point x (all spheres are
@@ -19,7 +19,7 @@ solid, also outside the cmc); F3V(p) = Prob(P <= p). Lengths in metres. Example:
 
 def register(sub):
     import argparse
-    from .analyze import add_domain_cmc_arguments
+    from ._shared import add_domain_cmc_arguments
     p = sub.add_parser("psd", help="pore size distribution F3V(p), f3V(p) and mercury-intrusion curve",
                        description="Pore size distribution (paper 4.4) of an exported specimen in its cmc.",
                        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -41,7 +41,7 @@ def run(args):
     from ..atomic import write_json
     from ..psd import analyze_psd
     from ..outputs import check_folder, staged_folder
-    from .analyze import _jsonable, load_packing_and_cmc
+    from ._shared import jsonable, load_packing_and_cmc
 
     out_dir = args.out or os.path.join(args.run_dir, "psd")
     check_folder(out_dir, "psd", inputs=[args.run_dir])            # before any work
@@ -53,7 +53,7 @@ def run(args):
         res.update({"run": packing.name, "sample": packing.sample, "cmc_edge": cmc.edge,
                     "cmc_centre": cmc.centre.tolist(), "cmc_edge_over_dmax": cmc.edge / packing.dmax,
                     "seed": args.seed})
-        write_json(os.path.join(tmp, "analysis.json"), _jsonable(res))
+        write_json(os.path.join(tmp, "analysis.json"), jsonable(res))
     lo, hi = res["psd_mean_over_dmax_ci95"]
     print(f"mean pore diameter   {res['psd_mean']:.4g} m = {res['psd_mean_over_dmax']:.3g} Dmax "
           f"(95 % CI {lo:.3g}..{hi:.3g})")
