@@ -61,7 +61,7 @@ import json, math, sys
 sys.path.insert(0, ROOT + "/yade_scripts")
 from scene import params as P
 from scene.spec import spec_from_params
-import scene
+from scene.builder import add_grains, add_walls_box, build_engines, set_time_step, wall_material
 from yade import O
 CONFIGS = {
     "bare": dict(no_effects=["rolling_resistance"]),
@@ -77,14 +77,16 @@ for name, kw in CONFIGS.items():
     O.reset()
     p = P.resolve("specimen", "sample1", "smoke", **kw)
     spec = spec_from_params(p)
-    scene.build_engines(spec, p)
+    build_engines(spec, p)
     r = 0.003
-    walls = scene.add_walls_box((0, 0, 0), (0.02, 0.02, 0.05), scene.wall_material(spec, p, r), 0.005)
+    walls = add_walls_box((0, 0, 0), (0.02, 0.02, 0.05), wall_material(spec, p, r), 0.005)
     centres = [(0.006 + 0.0061 * i, 0.006 + 0.0061 * j, 1.02 * r + 0.0061 * k)
                for i in range(2) for j in range(2) for k in range(2)]
-    ids = scene.add_grains(spec, p, centres, [r] * 8)
-    scene.set_time_step(p)
-    O.run(4000, True)
+    ids = add_grains(spec, p, centres, [r] * 8)
+    set_time_step(p)
+    # the same simulated time whatever caps dt (4000 steps of 0.6 PWaveTimeStep: fall, contact, rest)
+    from yade import utils
+    O.run(int(round(4000 * 0.6 * utils.PWaveTimeStep() / O.dt)), True)
     grain = [b for b in O.bodies if b.mat is not None and b.id not in walls][0]
     real = [i for i in O.interactions if i.isReal]
     gg = [i for i in real if i.id1 not in walls and i.id2 not in walls]

@@ -57,7 +57,8 @@ for b in (B, C, D):
 O.bodies[B].state.vel = Vector3(0.1, -0.05, 0.5)
 O.bodies[B].state.angVel = Vector3(3.0, 0.0, 50.0)
 O.bodies[C].state.vel = Vector3(0.0, 0.0, -0.2)
-params = {"numerics": {"final_dt_safety": 0.3, "final_damping": 0.7, "rattler_quench_every": 1},
+params = {"numerics": {"final_dt_safety": 0.3, "final_damping": 0.7, "rattler_quench_every": 1,
+                       "rotational_dt_safety": 0.8, "rotational_contacts": 4},
           "walls": {"mu": math.tan(0.61)}, "material": {"mu_f": math.tan(0.61)}}
 floor_contact = [i for i in O.bodies[A].intrs() if i.isReal][0]
 floor_contact.phys.shearForce = Vector3(1e-6, 0, 0)

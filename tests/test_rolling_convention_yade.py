@@ -30,7 +30,7 @@ import json, sys
 sys.path.insert(0, ROOT + "/yade_scripts")
 from scene import params as P
 from scene.spec import spec_from_params
-import scene
+from scene.builder import add_grains, add_walls_box, build_engines, set_time_step, wall_material
 from yade import O
 from yade.wrapper import Sphere
 out = {}
@@ -41,8 +41,8 @@ for conv in ("yade_min", "pfc_effective"):
         sets.append(f"rolling_resistance.radius={conv}")
     p = P.resolve("specimen", "sample1", "smoke", sets=sets)
     spec = spec_from_params(p)
-    scene.build_engines(spec, p)
-    walls = scene.add_walls_box((0, 0, 0), (0.02, 0.02, 0.06), scene.wall_material(spec, p, min(RADII)), 0.005)
+    build_engines(spec, p)
+    walls = add_walls_box((0, 0, 0), (0.02, 0.02, 0.06), wall_material(spec, p, min(RADII)), 0.005)
     # two columns of three spheres, gaps of 1 mm: contacts form while falling and on landing
     centres, z = [], {0: 0.0, 1: 0.0}
     for k, r in enumerate(RADII):
@@ -50,8 +50,8 @@ for conv in ("yade_min", "pfc_effective"):
         z[col] += r + 0.001
         centres.append((0.0055 + 0.009 * col, 0.01, z[col]))
         z[col] += r
-    scene.add_grains(spec, p, centres, RADII)
-    scene.set_time_step(p)
+    add_grains(spec, p, centres, RADII)
+    set_time_step(p)
     # the same simulated time whatever caps dt (2500 steps of 0.6 PWaveTimeStep: the fall and landing)
     from yade import utils
     n_steps = int(round(2500 * 0.6 * utils.PWaveTimeStep() / O.dt))

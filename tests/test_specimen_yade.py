@@ -131,19 +131,19 @@ import json, math, os, sys
 sys.path.insert(0, sys.argv[1])
 import yaml
 from yade import O, utils, ymport
-import scene
+from scene.builder import add_grains, add_walls_box, build_engines, set_time_step, wall_material
 from scene import params as P
 from scene.spec import spec_from_params
 params = P.resolve("specimen", "sample1", "smoke")
 spec = spec_from_params(params)
-wall = scene.wall_material(spec, params, 0.002)
-walls = scene.add_walls_box((0, 0, 0), (0.1, 0.1, 0.1), wall, 0.01)
-scene.build_engines(spec, params)
+wall = wall_material(spec, params, 0.002)
+walls = add_walls_box((0, 0, 0), (0.1, 0.1, 0.1), wall, 0.01)
+build_engines(spec, params)
 radii = [0.002, 0.006, 0.0035, 0.009]
 centres = [(0.02, 0.05, 0.0019999), (0.02 + 0.0079999, 0.05, 0.0019999 + 0.0),
            (0.06, 0.05, 0.0034999), (0.06 + 0.0124999, 0.05, 0.0034999)]
-ids = scene.add_grains(spec, params, centres, radii)
-scene.set_time_step(params)
+ids = add_grains(spec, params, centres, radii)
+set_time_step(params)
 O.run(1, True)
 out = []
 for i in O.interactions:

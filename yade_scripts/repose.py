@@ -47,7 +47,7 @@ def _args():
 def build(params, spec, rep):
     """A fresh scene (floor, cylinder, lift engine, grains); returns the checkpointed state."""
     from yade import O
-    import scene
+    from scene.builder import add_grains, build_engines, set_time_step, wall_material
     sp = params["specimen"]
     sieve, passing = P.target_gsd(params)
     scale = sp["size_scale"]
@@ -58,19 +58,19 @@ def build(params, spec, rep):
     centres, cloud_h = cloud.loose_cloud(radii, (-half, -half), (half, half), 0.0,
                                          sp["cloud_porosity"], params["seed"])
     O.reset()
-    scene.build_engines(spec, params)
-    wall_mat = scene.wall_material(spec, params, float(radii.min()))
+    build_engines(spec, params)
+    wall_mat = wall_material(spec, params, float(radii.min()))
     floor_id = cylinder.add_floor(wall_mat, rep["floor_half_size"])
     cyl_height = cloud_h + 2.0 * float(diam.max())
     cyl_ids = cylinder.add_cylinder(wall_mat, rep["cylinder_radius"], cyl_height, rep["segments"])
     O.engines = O.engines + [cylinder.lift_engine(cyl_ids, rep["lift_speed"]),
                              cylinder.prune_engine(rep["floor_half_size"])]
-    grain_ids = scene.add_grains(spec, params, centres, radii)
+    grain_ids = add_grains(spec, params, centres, radii)
     if rep["stiffness_model"] == "young":
         mat = O.materials[cylinder.young_grain_material(spec, params)]
         for b in cylinder.grain_spheres():
             b.material = mat
-    dt = scene.set_time_step(params)
+    dt = set_time_step(params)
     print(f"[repose] {len(radii)} grains, D {diam.min() * 1e3:.3g}-{diam.max() * 1e3:.3g} mm, cloud "
           f"height {cloud_h:.3g} m in a cylinder of radius {rep['cylinder_radius']:.3g} m and height "
           f"{cyl_height:.3g} m, dt {dt:.3g} s", flush=True)
@@ -87,7 +87,7 @@ def grain_top():
 def lift(params, rep, state, ckpt):
     """Raise the cylinder by state['lift_distance'] at the lift speed (progress, checkpoints)."""
     from yade import O
-    import scene
+    from scene.equilibrium import save_checkpoint
     engine = [e for e in O.engines if e.label == "lift"][0]
     engine.dead = False
     z0, dist, speed = state["z_cyl0"], state["lift_distance"], rep["lift_speed"]
@@ -109,7 +109,7 @@ def lift(params, rep, state, ckpt):
         if ckpt and params["run"]["checkpoint_interval_s"] > 0 and \
                 now - t_ckpt >= params["run"]["checkpoint_interval_s"]:
             t_ckpt = now
-            scene.save_checkpoint(ckpt, state)
+            save_checkpoint(ckpt, state)
             print(f"[repose lift] checkpoint saved at step {O.iter} in {ckpt}", flush=True)
     engine.dead = True
     for i in state["cyl_ids"]:
@@ -126,21 +126,24 @@ def main():
         print(f"error: {exc}".replace("\n", " "), file=sys.stderr, flush=True)
         sys.exit(2)
     from yade import O
-    import scene
+    from scene.builder import GRAVITY, rotational_time_step
+    from scene.checkpoint import exit_if_exported, resume_or_build
+    from scene.equilibrium import NotSettled, exit_not_settled, run_to_equilibrium
+    from scene.export import export_run
     from scene.spec import spec_from_params
-    scene.exit_if_exported(params, out_dir, "repose")
+    exit_if_exported(params, out_dir, "repose")
     print("[repose] " + P.describe_scaling(params), flush=True)
     print(f"[repose] lift speed {rep['lift_speed']} m/s; floor: smooth fixed box with wall friction "
           f"atan({params['walls']['mu']:g}) and the grains' rolling resistance; stiffness model "
           f"'{rep['stiffness_model']}'", flush=True)
     spec = spec_from_params(params)
     print(f"[repose] effects {spec.applied}; time saving {spec.time_saving}", flush=True)
-    state, ckpt_dir = scene.resume_or_build(params, out_dir, lambda: build(params, spec, rep), "repose")
+    state, ckpt_dir = resume_or_build(params, out_dir, lambda: build(params, spec, rep), "repose")
     if "resumed_at_step" in state:
         print(f"[repose] continuing stage '{state['stage']}'", flush=True)
     try:
         if state["stage"] == "fill":
-            state["fill_equilibrium"] = scene.run_to_equilibrium(params, state["d_min"], state=state,
+            state["fill_equilibrium"] = run_to_equilibrium(params, state["d_min"], state=state,
                                                                  checkpoint_dir=ckpt_dir, label="repose fill")
             state["fill_top"] = grain_top()
             state["z_cyl0"] = O.bodies[state["cyl_ids"][0]].state.pos[2]
@@ -159,10 +162,10 @@ def main():
         settle = dict(params, equilibrium=dict(
             params["equilibrium"], max_simulated_time=state["settle_t0"] + rep["max_settle_time"],
             max_steps=O.iter + params["equilibrium"]["max_steps"]))
-        heap_eq = scene.run_to_equilibrium(settle, state["d_min"], state=state,
+        heap_eq = run_to_equilibrium(settle, state["d_min"], state=state,
                                            checkpoint_dir=ckpt_dir, label="repose heap")
-    except scene.NotSettled as exc:
-        scene.exit_not_settled(exc, ckpt_dir, out_dir)
+    except NotSettled as exc:
+        exit_not_settled(exc, ckpt_dir, out_dir)
 
     spheres = cylinder.grain_spheres()           # minus the grains that ran off the floor
     n_lost, mass_lost = cylinder.lost_grains()
@@ -180,12 +183,12 @@ def main():
         "size_scale": params["specimen"]["size_scale"],
         "domain": {"min": [float(lo[0]), float(lo[1]), 0.0], "max": [float(hi[0]), float(hi[1]), float(hi[2])]},
         "box": {"min": [-half, -half, 0.0], "max": [half, half, float(state["cylinder_height"])]},
-        "gravity": list(scene.GRAVITY),
+        "gravity": list(GRAVITY),
         "wall_time": float(wall_time),
         "equilibrium": heap_eq,
         "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_safety=params["numerics"]["dt_safety"],
                             dt_rotational_bound=float(params["numerics"]["rotational_dt_safety"]
-                                                      * scene.rotational_time_step(params))),
+                                                      * rotational_time_step(params))),
         "scaling": P.describe_scaling(params),
         "performance": {"particle_steps_per_s": float(particle_steps), "steps": int(O.iter),
                         "run_wall_time": float(wall_time)},
@@ -212,7 +215,7 @@ def main():
              f"mu_f = {mat['mu_f']:g}, mu_r = {meta['repose']['mu_r']:g}, seed {params['seed']}, "
              f"{len(spheres)} spheres; side view")
     # heap.png is drawn into the export's staging folder: it is replaced with the rest, complete
-    scene.export_run(out_dir, "repose", params, meta, {int(k): v for k, v in state["walls"].items()},
+    export_run(out_dir, "repose", params, meta, {int(k): v for k, v in state["walls"].items()},
                      render=lambda stage: cylinder.render_side_view(pos, rad, os.path.join(stage, "heap.png"),
                                                                     title))
     print(f"[repose] exported {len(spheres)} spheres to {out_dir}: {O.iter} steps, {O.time:.4g} s "

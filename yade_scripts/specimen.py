@@ -40,7 +40,7 @@ def _args():
 def build(params, spec):
     """A fresh scene; returns the state carried by checkpoints."""
     from yade import O
-    import scene
+    from scene.builder import add_grains, add_walls_box, build_engines, set_time_step, wall_material
     sp = params["specimen"]
     side, height = sp["box_side"], sp["target_height"]
     sieve, passing = P.target_gsd(params)
@@ -51,12 +51,12 @@ def build(params, spec):
     centres, cloud_h = cloud.loose_cloud(radii, (0.0, 0.0), (side, side), 0.0,
                                          sp["cloud_porosity"], params["seed"])
     O.reset()
-    wall_mat = scene.wall_material(spec, params, float(radii.min()))
-    walls = scene.add_walls_box((0.0, 0.0, 0.0), (side, side, 1.2 * cloud_h), wall_mat,
+    wall_mat = wall_material(spec, params, float(radii.min()))
+    walls = add_walls_box((0.0, 0.0, 0.0), (side, side, 1.2 * cloud_h), wall_mat,
                                 thickness=float(diam.max()))
-    scene.build_engines(spec, params)
-    scene.add_grains(spec, params, centres, radii)
-    dt = scene.set_time_step(params)
+    build_engines(spec, params)
+    add_grains(spec, params, centres, radii)
+    dt = set_time_step(params)
     print(f"[specimen] {len(radii)} spheres, D {diam.min() * 1e3:.3g}-{diam.max() * 1e3:.3g} mm, "
           f"cloud height {cloud_h:.3g} m in a {side:.3g} m box, dt {dt:.3g} s", flush=True)
     return {"walls": {str(k): v for k, v in walls.items()}, "d_min": float(diam.min()),
@@ -73,16 +73,19 @@ def main():
         sys.exit(2)
     from yade import O
     from yade.wrapper import Sphere
-    import scene
-    scene.exit_if_exported(params, out_dir, "specimen")
+    from scene.builder import GRAVITY, rotational_time_step
+    from scene.checkpoint import exit_if_exported, resume_or_build
+    from scene.equilibrium import NotSettled, exit_not_settled, settle
+    from scene.export import export_run
+    exit_if_exported(params, out_dir, "specimen")
     print("[specimen] " + P.describe_scaling(params), flush=True)
     spec = spec_from_params(params)
     print(f"[specimen] effects {spec.applied}; time saving {spec.time_saving}", flush=True)
-    state, ckpt = scene.resume_or_build(params, out_dir, lambda: build(params, spec), "specimen")
+    state, ckpt = resume_or_build(params, out_dir, lambda: build(params, spec), "specimen")
     try:
-        eq = scene.settle(params, state, ckpt, label="specimen")
-    except scene.NotSettled as exc:
-        scene.exit_not_settled(exc, ckpt, out_dir)
+        eq = settle(params, state, ckpt, label="specimen")
+    except NotSettled as exc:
+        exit_not_settled(exc, ckpt, out_dir)
     spheres = [b for b in O.bodies if isinstance(b.shape, Sphere)]
     c = np.array([[b.state.pos[0], b.state.pos[1], b.state.pos[2]] for b in spheres])
     r = np.array([b.shape.radius for b in spheres])
@@ -99,13 +102,13 @@ def main():
         "size_scale": sp["size_scale"],
         "domain": {"min": [0.0, 0.0, 0.0], "max": [side, side, top]},
         "box": {"min": [0.0, 0.0, 0.0], "max": [side, side, state["box_top"]]},
-        "gravity": list(scene.GRAVITY),
+        "gravity": list(GRAVITY),
         "wall_time": float(wall_time),
         "equilibrium": eq,
         "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_deposit=state["dt_deposit"],
                             dt_safety=params["numerics"]["dt_safety"],
                             dt_rotational_bound=float(params["numerics"]["rotational_dt_safety"]
-                                                      * scene.rotational_time_step(params)),
+                                                      * rotational_time_step(params)),
                             unloaded_to_real_density="final_equilibrium" in state
                             and params["numerics"]["density_scaling"] > 1.0,
                             final_stage=state.get("final_stage"),
@@ -122,7 +125,7 @@ def main():
         "performance": {"particle_steps_per_s": float(steps_per_s * len(spheres)),
                         "steps": int(O.iter), "run_wall_time": float(wall_time)},
     }
-    scene.export_run(out_dir, "specimen", params, meta,
+    export_run(out_dir, "specimen", params, meta,
                      {int(k): v for k, v in state["walls"].items()})
     print(f"[specimen] exported {len(spheres)} spheres to {out_dir}: top {top:.4g} m, "
           f"{O.iter} steps, {O.time:.4g} s simulated, {wall_time:.1f} s wall, "
