@@ -35,6 +35,8 @@ numerics:
   rotational_contacts: 4     # effective contacts acting on one rotation axis (6 contacts x 2/3 axes)
   density_scaling: 1.0       # time-saving device: grain mass and weight x s (= kn / s); dt x sqrt(s)
   unload_steps: 0            # > 0: after a scaled deposit, halve s every this many steps down to 1, settle again
+                             # (steps at dt_safety x PWaveTimeStep: the halving and its release are stretched
+                             # to the same simulated time when the rotational cap makes dt smaller)
   unload_release_steps: 1000 # side walls frictionless for this many steps after each halving (the elastic
                              # rebound, >= ~4 column periods: quick and paper set more); with friction all
                              # along they hold the packing like a cork (docs/specimen.md)

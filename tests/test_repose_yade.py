@@ -118,6 +118,12 @@ MU_RS = (0.0, 0.3, 0.9)
 
 @pytest.fixture(scope="module")
 def trio(tmp_path_factory):
+    """The three smoke heaps (seed 1). The trend assertions below hold for other trajectories:
+    ``python3 studies/repose_trend_study.py --seeds 2 3 4`` (2026-12-16, this code) gave angle at
+    mu_r 0 13.4 / 14.3 / 14.3 deg (bound < 20), its base diameter 0.19 / 0.19 / 0.20 m (bound
+    > 0.12), a(0.9) - a(0) 27.6 / 18.1 / 24.0 deg against combined 95 % half-widths 8.7 / 10.2 /
+    11.1 (bound: larger), the middle heap inside the trend by >= 18.9 deg and the
+    height-diameter ordering by >= 15 deg."""
     need_yade()
     root = tmp_path_factory.mktemp("repose_trio")
     out = {}

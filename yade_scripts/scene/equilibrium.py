@@ -476,12 +476,19 @@ def settle(params, state, ckpt, label="specimen"):
             rescale_grain_density(new / state["s_now"])
             state["s_now"] = new
             set_time_step(params)
+            # The halving and its release window are validated in simulated time at dt_safety x
+            # PWaveTimeStep (docs/specimen.md); when the rotational cap makes dt smaller, both are
+            # stretched to the same simulated time. Measured without this (smoke, 5 + 5 seeds,
+            # dt 0.39 instead of 0.6 PW): N_c +3.6 % against the unscaled runs and side walls at
+            # 1.5 x the weight, beyond the scatter: the shorter release let the walls hold the cork.
+            stretch = max(1.0, params["numerics"]["dt_safety"] * utils.PWaveTimeStep() / O.dt)
+            steps_now, release_now = int(round(per_stage * stretch)), int(round(release * stretch))
             done = 0
-            while done < per_stage:
-                n = min(per_stage - done, 10 if rate is None else max(1, int(2 * rate)))
-                if done < release:
-                    n = min(n, release - done)          # end the release window exactly
-                elif done == release:
+            while done < steps_now:
+                n = min(steps_now - done, 10 if rate is None else max(1, int(2 * rate)))
+                if done < release_now:
+                    n = min(n, release_now - done)      # end the release window exactly
+                elif done == release_now:
                     set_wall_friction(params["walls"]["mu"], params["material"]["mu_f"])
                 t1 = time.time()
                 O.run(n, True)
@@ -490,7 +497,7 @@ def settle(params, state, ckpt, label="specimen"):
                     rate = n / (time.time() - t1)
                 if time.time() - t_progress >= params["run"]["progress_interval_s"]:
                     t_progress = time.time()
-                    left = (per_stage - done + per_stage * math.ceil(math.log2(max(new, 1.0)))) / rate
+                    left = (steps_now - done + steps_now * math.ceil(math.log2(max(new, 1.0)))) / rate
                     settled, total = _settled(params["equilibrium"]["settled_speed"])
                     _log(f"[{label} unload] density x {new:g}, step {O.iter}, t = {O.time:.4g} s, "
                          f"unbalanced force {utils.unbalancedForce():.3g}, settled {settled}/{total} "
