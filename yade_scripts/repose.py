@@ -70,7 +70,7 @@ def build(params, spec, rep):
         mat = O.materials[cylinder.young_grain_material(spec, params)]
         for b in cylinder.grain_spheres():
             b.material = mat
-    dt = set_time_step(params)
+    dt = set_time_step(params)[0]
     print(f"[repose] {len(radii)} grains, D {diam.min() * 1e3:.3g}-{diam.max() * 1e3:.3g} mm, cloud "
           f"height {cloud_h:.3g} m in a cylinder of radius {rep['cylinder_radius']:.3g} m and height "
           f"{cyl_height:.3g} m, dt {dt:.3g} s", flush=True)
@@ -126,7 +126,7 @@ def main():
         print(f"error: {exc}".replace("\n", " "), file=sys.stderr, flush=True)
         sys.exit(2)
     from yade import O
-    from scene.builder import GRAVITY, rotational_time_step
+    from scene.builder import GRAVITY, rotational_dt_bound
     from scene.checkpoint import exit_if_exported, resume_or_build
     from scene.equilibrium import NotSettled, exit_not_settled, run_to_equilibrium
     from scene.export import export_run
@@ -144,7 +144,7 @@ def main():
     try:
         if state["stage"] == "fill":
             state["fill_equilibrium"] = run_to_equilibrium(params, state["d_min"], state=state,
-                                                                 checkpoint_dir=ckpt_dir, label="repose fill")
+                                                           checkpoint_dir=ckpt_dir, label="repose fill")
             state["fill_top"] = grain_top()
             state["z_cyl0"] = O.bodies[state["cyl_ids"][0]].state.pos[2]
             state["lift_distance"] = state["fill_top"] + state["d_max"]
@@ -163,9 +163,9 @@ def main():
             params["equilibrium"], max_simulated_time=state["settle_t0"] + rep["max_settle_time"],
             max_steps=O.iter + params["equilibrium"]["max_steps"]))
         heap_eq = run_to_equilibrium(settle, state["d_min"], state=state,
-                                           checkpoint_dir=ckpt_dir, label="repose heap")
+                                     checkpoint_dir=ckpt_dir, label="repose heap")
     except NotSettled as exc:
-        exit_not_settled(exc, ckpt_dir, out_dir)
+        exit_not_settled(exc, ckpt_dir)
 
     spheres = cylinder.grain_spheres()           # minus the grains that ran off the floor
     n_lost, mass_lost = cylinder.lost_grains()
@@ -187,8 +187,7 @@ def main():
         "wall_time": float(wall_time),
         "equilibrium": heap_eq,
         "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_safety=params["numerics"]["dt_safety"],
-                            dt_rotational_bound=float(params["numerics"]["rotational_dt_safety"]
-                                                      * rotational_time_step(params))),
+                            dt_rotational_bound=float(rotational_dt_bound(params))),
         "scaling": P.describe_scaling(params),
         "performance": {"particle_steps_per_s": float(particle_steps), "steps": int(O.iter),
                         "run_wall_time": float(wall_time)},
@@ -216,8 +215,7 @@ def main():
              f"{len(spheres)} spheres; side view")
     # heap.png is drawn into the export's staging folder: it is replaced with the rest, complete
     export_run(out_dir, "repose", params, meta, {int(k): v for k, v in state["walls"].items()},
-                     render=lambda stage: cylinder.render_side_view(pos, rad, os.path.join(stage, "heap.png"),
-                                                                    title))
+               render=lambda stage: cylinder.render_side_view(pos, rad, os.path.join(stage, "heap.png"), title))
     print(f"[repose] exported {len(spheres)} spheres to {out_dir}: {O.iter} steps, {O.time:.4g} s "
           f"simulated, {wall_time:.1f} s wall, {particle_steps:.3g} particle-steps/s", flush=True)
 

@@ -53,10 +53,10 @@ def build(params, spec):
     O.reset()
     wall_mat = wall_material(spec, params, float(radii.min()))
     walls = add_walls_box((0.0, 0.0, 0.0), (side, side, 1.2 * cloud_h), wall_mat,
-                                thickness=float(diam.max()))
+                          thickness=float(diam.max()))
     build_engines(spec, params)
     add_grains(spec, params, centres, radii)
-    dt = set_time_step(params)
+    dt = set_time_step(params)[0]
     print(f"[specimen] {len(radii)} spheres, D {diam.min() * 1e3:.3g}-{diam.max() * 1e3:.3g} mm, "
           f"cloud height {cloud_h:.3g} m in a {side:.3g} m box, dt {dt:.3g} s", flush=True)
     return {"walls": {str(k): v for k, v in walls.items()}, "d_min": float(diam.min()),
@@ -73,7 +73,7 @@ def main():
         sys.exit(2)
     from yade import O
     from yade.wrapper import Sphere
-    from scene.builder import GRAVITY, rotational_time_step
+    from scene.builder import GRAVITY, rotational_dt_bound
     from scene.checkpoint import exit_if_exported, resume_or_build
     from scene.equilibrium import NotSettled, exit_not_settled, settle
     from scene.export import export_run
@@ -85,7 +85,7 @@ def main():
     try:
         eq = settle(params, state, ckpt, label="specimen")
     except NotSettled as exc:
-        exit_not_settled(exc, ckpt, out_dir)
+        exit_not_settled(exc, ckpt)
     spheres = [b for b in O.bodies if isinstance(b.shape, Sphere)]
     c = np.array([[b.state.pos[0], b.state.pos[1], b.state.pos[2]] for b in spheres])
     r = np.array([b.shape.radius for b in spheres])
@@ -107,8 +107,7 @@ def main():
         "equilibrium": eq,
         "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_deposit=state["dt_deposit"],
                             dt_safety=params["numerics"]["dt_safety"],
-                            dt_rotational_bound=float(params["numerics"]["rotational_dt_safety"]
-                                                      * rotational_time_step(params)),
+                            dt_rotational_bound=float(rotational_dt_bound(params)),
                             unloaded_to_real_density="final_equilibrium" in state
                             and params["numerics"]["density_scaling"] > 1.0,
                             final_stage=state.get("final_stage"),
@@ -126,7 +125,7 @@ def main():
                         "steps": int(O.iter), "run_wall_time": float(wall_time)},
     }
     export_run(out_dir, "specimen", params, meta,
-                     {int(k): v for k, v in state["walls"].items()})
+               {int(k): v for k, v in state["walls"].items()})
     print(f"[specimen] exported {len(spheres)} spheres to {out_dir}: top {top:.4g} m, "
           f"{O.iter} steps, {O.time:.4g} s simulated, {wall_time:.1f} s wall, "
           f"{steps_per_s * len(spheres):.3g} particle-steps/s", flush=True)

@@ -150,19 +150,24 @@ def rotational_time_step(params):
     return 2.0 / math.sqrt(omega2)
 
 
+def rotational_dt_bound(params):
+    """The cap on dt (s): numerics.rotational_dt_safety x ``rotational_time_step`` (meta.yaml
+    ``time_saving.dt_rotational_bound``)."""
+    return params["numerics"]["rotational_dt_safety"] * rotational_time_step(params)
+
+
 def bounded_time_step(params, pwave_safety):
-    """(dt, bound): min(pwave_safety x PWaveTimeStep, rotational_dt_safety x rotational_time_step),
-    and which of the two is active ('P-wave' or 'rotational')."""
+    """(dt, dt_pwave): dt = min(dt_pwave, ``rotational_dt_bound``), dt_pwave = pwave_safety x
+    PWaveTimeStep; dt < dt_pwave means the rotational cap is active."""
     dt_pw = pwave_safety * utils.PWaveTimeStep()
-    dt_rot = params["numerics"]["rotational_dt_safety"] * rotational_time_step(params)
-    return (dt_pw, "P-wave") if dt_pw <= dt_rot else (dt_rot, "rotational")
+    return min(dt_pw, rotational_dt_bound(params)), dt_pw
 
 
 def set_time_step(params):
     """O.dt = min(dt_safety x PWaveTimeStep, the rotational bound) (``bounded_time_step``; set after
-    the grains, after post_build, and again at each density change)."""
-    O.dt = bounded_time_step(params, params["numerics"]["dt_safety"])[0]
-    return O.dt
+    the grains, after post_build, and again at each density change); returns (dt, dt_pwave)."""
+    O.dt, dt_pw = bounded_time_step(params, params["numerics"]["dt_safety"])
+    return O.dt, dt_pw
 
 
 def rescale_grain_density(factor):

@@ -38,7 +38,7 @@ class NotSettled(RuntimeError):
     """The hard step/time limit was reached before the equilibrium criterion was met."""
 
 
-def exit_not_settled(exc, checkpoint_dir, out_dir):
+def exit_not_settled(exc, checkpoint_dir):
     """Fail loudly without exporting: print the reason, drop the checkpoints of the failed run
     (a rerun must not resume an unsettled state), exit status 3. The run folder stays: the user
     may have made it (the launcher removes a folder it created itself if the run wrote nothing)."""
@@ -380,7 +380,8 @@ def enter_final_stage(params):
     nm = params["numerics"]
     set_wall_friction(params["walls"]["mu"], params["material"]["mu_f"])   # after the unloading
     from .builder import bounded_time_step
-    O.dt, bound = bounded_time_step(params, nm["final_dt_safety"])
+    O.dt, dt_pw = bounded_time_step(params, nm["final_dt_safety"])
+    capped = ", capped by the rotational bound" if O.dt < dt_pw else ""
     gravity = None
     for e in O.engines:
         if isinstance(e, NewtonIntegrator):
@@ -396,7 +397,7 @@ def enter_final_stage(params):
     quench = (f"rattler quench (contactless grains: upward velocity; single contact: twist) "
               f"every {every} steps" if every > 0
               else "no rattler quench")
-    return (f"dt = {nm['final_dt_safety']:g} PWaveTimeStep ({O.dt:.3g} s{'' if bound == 'P-wave' else ', capped by the rotational bound'}), local damping "
+    return (f"dt = {nm['final_dt_safety']:g} PWaveTimeStep ({O.dt:.3g} s{capped}), local damping "
             f"{nm['final_damping']:g}, {quench}")
 
 
@@ -475,13 +476,13 @@ def settle(params, state, ckpt, label="specimen"):
             new = max(1.0, state["s_now"] / 2.0)
             rescale_grain_density(new / state["s_now"])
             state["s_now"] = new
-            set_time_step(params)
-            # The halving and its release window are validated in simulated time at dt_safety x
+            dt, dt_pw = set_time_step(params)
+            # The halving and its release window were validated in simulated time at dt_safety x
             # PWaveTimeStep (docs/specimen.md); when the rotational cap makes dt smaller, both are
-            # stretched to the same simulated time. Measured without this (smoke, 5 + 5 seeds,
-            # dt 0.39 instead of 0.6 PW): N_c +3.6 % against the unscaled runs and side walls at
-            # 1.5 x the weight, beyond the scatter: the shorter release let the walls hold the cork.
-            stretch = max(1.0, params["numerics"]["dt_safety"] * utils.PWaveTimeStep() / O.dt)
+            # stretched to the same simulated time. Measured (smoke, 5 + 5 seeds, dt 0.39 instead
+            # of 0.6 PW): N_c +3.6 % against the unscaled runs without the stretch, +4.0 % with it,
+            # so the stretch is not what keeps the device off the scatter (docs/specimen.md).
+            stretch = max(1.0, dt_pw / dt)
             steps_now, release_now = int(round(per_stage * stretch)), int(round(release * stretch))
             done = 0
             while done < steps_now:
