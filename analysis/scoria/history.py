@@ -17,6 +17,7 @@ import json
 import numpy as np
 
 from .errors import ScoriaInputError
+from .observables import is_finite_number
 
 
 def load_history(path):
@@ -43,23 +44,19 @@ def load_history(path):
             if field not in rec:
                 raise ScoriaInputError(f"{path}: line {i}: field '{field}' is missing")
         c = rec["chi2_per_dof"]
-        if c is not None and not _finite(c):
+        if c is not None and not is_finite_number(c):
             raise ScoriaInputError(f"{path}: line {i}: field 'chi2_per_dof': {c!r} is not a finite number")
         if not isinstance(rec["residuals"], dict):
             raise ScoriaInputError(f"{path}: line {i}: field 'residuals' must be a mapping")
         for name, r in rec["residuals"].items():
             values = r if isinstance(r, list) else [r]
-            if not values or not all(_finite(v) for v in values):
+            if not values or not all(is_finite_number(v) for v in values):
                 raise ScoriaInputError(f"{path}: line {i}: field 'residuals.{name}' must be a finite "
                                        "number or a list of them")
         records.append(rec)
     if not records:
         raise ScoriaInputError(f"{path}: the history file has no records")
     return records
-
-
-def _finite(v):
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
 
 
 def rms(residual):

@@ -26,7 +26,6 @@ index and name, and the field.
 0.39
 """
 import datetime
-import math
 import os
 
 import numpy as np
@@ -34,7 +33,7 @@ import yaml
 
 from .atomic import write_text
 from .errors import ScoriaInputError
-from .observables import (CURVES, OBSERVABLES, SCALARS, VALUE_RANGES, expected_units,  # noqa: F401
+from .observables import (CURVES, OBSERVABLES, SCALARS, VALUE_RANGES, expected_units, is_finite_number,  # noqa: F401
                           key_label, observable_key, simulated_statistic)
 
 FORMAT_VERSION = 1
@@ -87,14 +86,14 @@ def _number_list(value, where, field):
         raise ScoriaInputError(f"{where}: field '{field}': must be a non-empty list of numbers")
     out = []
     for k, v in enumerate(value):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        if not is_finite_number(v):
             raise ScoriaInputError(f"{where}: field '{field}'[{k}]: {v!r} is not a finite number")
         out.append(float(v))
     return out
 
 
 def _number(value, where, field):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not is_finite_number(value):
         raise ScoriaInputError(f"{where}: field '{field}': {value!r} is not a finite number")
     return float(value)
 

@@ -59,6 +59,16 @@ VALUE_RANGES = {
     "psd": (0.0, 1.0), "intrusion": (0.0, 1.0),
 }
 
+def is_finite_number(v):
+    """True for an int or float (not a bool) that is neither NaN nor infinite: what every
+    observable value, sigma and residual must be.
+
+    >>> is_finite_number(0.39), is_finite_number(float("nan")), is_finite_number(True)
+    (True, False, False)
+    """
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
 def expected_units(name):
     """``(units, x_units)`` of observable ``name`` from the catalogue (x_units None for scalars)."""
     if name in CURVES:

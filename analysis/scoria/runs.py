@@ -14,12 +14,11 @@ contacts), and after ``scoria analyze`` / ``scoria repose`` their analysis JSON
 {('specimen', 'sample1'): [{'kind': 'specimen', 'sample': 'sample1'}]}
 """
 import json
-import math
 import os
 
 from .errors import ScoriaInputError
 from .io import read_meta
-from .observables import CURVES, SCALARS
+from .observables import CURVES, SCALARS, is_finite_number
 
 #: Where a run folder's analysis JSON files are looked for (merged in this order):
 #: ``scoria analyze`` writes analysis/, ``scoria repose`` repose/ (analysis/ before it had its own).
@@ -52,10 +51,6 @@ def _read_json(path):
     return doc
 
 
-def _finite_number(v):
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-
-
 def _check_observables(doc, path):
     """The observables of an analysis JSON must be finite numbers (null = not measured).
 
@@ -64,7 +59,7 @@ def _check_observables(doc, path):
     """
     for key in SCALARS:
         v = doc.get(key)
-        if v is not None and not _finite_number(v):
+        if v is not None and not is_finite_number(v):
             raise ScoriaInputError(f"{path}: field '{key}': {v!r} is not a finite number")
     for key, (xk, yk, _, _) in CURVES.items():
         c = doc.get(key)
@@ -73,7 +68,7 @@ def _check_observables(doc, path):
         x, y = c[xk], c[yk]
         for name, arr in ((xk, x), (yk, y)):
             # null is what scoria writes for a point it could not measure; NaN, inf or text is not
-            if not isinstance(arr, list) or not all(v is None or _finite_number(v) for v in arr):
+            if not isinstance(arr, list) or not all(v is None or is_finite_number(v) for v in arr):
                 raise ScoriaInputError(f"{path}: field '{key}.{name}' must be a list of finite numbers")
         if len(x) != len(y):
             raise ScoriaInputError(f"{path}: field '{key}': {len(x)} {xk} but {len(y)} {yk}")
@@ -113,7 +108,7 @@ def load_observables(run_dir):
             xk, yk = CURVES[key][:2]
             if isinstance(val.get(xk), list) and isinstance(val.get(yk), list) and val[xk]:
                 values[key] = (val[xk], val[yk])
-        elif isinstance(val, (int, float)) and not isinstance(val, bool) and math.isfinite(val):
+        elif is_finite_number(val):
             if key in SCALARS:
                 values[key] = float(val)
                 sigmas[key] = _sigma_from(analysis, key)
