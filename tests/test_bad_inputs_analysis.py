@@ -342,19 +342,24 @@ def test_diagnose_candidate_strengths_checked(tmp_path, candidate, needle):
                              "--candidate", candidate], f"--candidate {candidate}", needle)
 
 
-def test_diagnose_ranges_are_the_effects_ranges():
-    try:
-        from effects import available
-    except ImportError:
-        pytest.skip("yade_scripts/effects not importable")
-    from scoria.diagnose import LIBRARY, PARAM_RANGES
-    mods = available()
-    for name, params in PARAM_RANGES.items():
-        for param, rng in params.items():
-            assert tuple(mods[name].PARAMS[param]["range"]) == rng, (name, param)
-        numeric = {p for p, m in mods[name].PARAMS.items() if m.get("range")}
-        assert numeric == set(params), name
-    assert set(LIBRARY) == set(PARAM_RANGES)
+def test_diagnose_library_is_the_effects_own_listing():
+    """scoria's copy of the listing is what ``launch.py effects --json`` prints now; the library and
+    the ranges diagnose checks come from it (a new or changed effect fails here until refreshed)."""
+    from conftest import LAUNCH, SYSTEM_PYTHON
+    out = subprocess.run([SYSTEM_PYTHON, LAUNCH, "effects", "--json"], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    fresh = json.loads(out.stdout)
+    from scoria import diagnose
+    assert diagnose.EFFECTS == fresh, ("analysis/scoria/effects_library.json is stale: run "
+                                       "/usr/bin/python3 yade_scripts/launch.py effects --json > "
+                                       "analysis/scoria/effects_library.json")
+    with_diag = {n for n, e in fresh.items() if e["diagnosis"]}
+    assert set(diagnose.LIBRARY) == with_diag == set(diagnose.PARAM_RANGES)
+    for name, (param, absent, plan) in diagnose.LIBRARY.items():
+        lo, hi = fresh[name]["params"][param]["range"]
+        assert diagnose.PARAM_RANGES[name][param] == (lo, hi)
+        assert all(lo <= v <= hi for v in plan)
 
 
 # ----------------------------------------------------------------------------- numeric options

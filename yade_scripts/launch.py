@@ -456,13 +456,19 @@ def main(argv=None):
         return 0
     command, rest = argv[0], argv[1:]
     if command == "effects":
-        if rest and rest[0] not in ("-h", "--help"):
-            _fail(f"launch.py effects: takes no arguments, got {' '.join(rest)}")
+        if rest and rest[0] not in ("-h", "--help", "--json") or len(rest) > 1:
+            _fail(f"launch.py effects: takes no arguments but --json, got {' '.join(rest)}")
         import effects
+        if rest and rest[0] != "--json":
+            print("launch.py effects [--json]: list every physical effect (yade_scripts/effects/*.py) "
+                  "with its parameters, defaults, ranges and units (--json: machine-readable, with "
+                  "its DIAGNOSIS, the listing analysis/scoria/effects_library.json copies).\nSwitch "
+                  "one on with --effect NAME, set a parameter with --set NAME.PARAM=VALUE, switch one "
+                  "off with --no-effect NAME.")
+            return 0
         if rest:
-            print("launch.py effects: list every physical effect (yade_scripts/effects/*.py) with its "
-                  "parameters, defaults, ranges and units.\nSwitch one on with --effect NAME, set a "
-                  "parameter with --set NAME.PARAM=VALUE, switch one off with --no-effect NAME.")
+            import json
+            print(json.dumps(effects.listing(), indent=1))
             return 0
         print(effects.describe())
         return 0

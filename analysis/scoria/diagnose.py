@@ -57,29 +57,29 @@ EXTRAPOLATE = 0.25
 #: Fewer degrees of freedom than this in the pooled seed scatter trigger a warning.
 MIN_SCATTER_DOF = 3
 
-#: The library of candidate effects diagnose knows (yade_scripts/effects/): effect ->
-#: (strength parameter, neutral value = the strength at which the effect is absent, or the params
-#: key that gives it, default plan strengths). Units: Pa for cohesion, the others dimensionless.
-LIBRARY = {
-    "rolling_resistance": ("mu_r", 0.0, (0.3, 0.6)),
-    "twisting_resistance": ("eta_twist", 0.0, (0.25, 0.5)),
-    "cohesion": ("strength", 0.0, (5000.0, 15000.0)),
-    "wall_friction": ("mu_w", "walls.mu", (0.35, 0.0)),
-    "clumps": ("sphericity", 1.0, (0.9, 0.81)),
-}
+def _effects_library():
+    """The effects' own listing (``launch.py effects --json``, committed as effects_library.json:
+    the analysis side imports nothing from yade_scripts)."""
+    import json
+    import os
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "effects_library.json")) as fh:
+        return json.load(fh)
 
 
-#: Ranges of the numeric parameters of the library's effects, as ``yade_scripts/effects/<name>.py``
-#: declare them (PARAMS "range"; tests/test_bad_inputs_analysis.py keeps the two in step): a
-#: candidate strength outside is refused before a plan is written (the launcher would refuse the
-#: table row after the other runs had started).
-PARAM_RANGES = {
-    "rolling_resistance": {"mu_r": (0.0, 1.5)},
-    "twisting_resistance": {"eta_twist": (0.0, 1.5), "alpha_ktw": (0.1, 10.0)},
-    "cohesion": {"strength": (0.0, 2.0e4)},
-    "wall_friction": {"mu_w": (0.0, 1.0)},
-    "clumps": {"sphericity": (0.72, 1.0)},
-}
+EFFECTS = _effects_library()
+
+#: The library of candidate effects diagnose knows, from each effect's DIAGNOSIS
+#: (yade_scripts/effects/<name>.py): effect -> (strength parameter, the strength at which the
+#: effect is absent, or the params key that gives it, default plan strengths). Units: the
+#: parameter's (Pa for cohesion, the others dimensionless).
+LIBRARY = {name: (e["diagnosis"]["strength"], e["diagnosis"]["absent_at"], tuple(e["diagnosis"]["plan"]))
+           for name, e in EFFECTS.items() if e.get("diagnosis")}
+
+#: Ranges of the numeric parameters of the library's effects (their PARAMS "range"): a candidate
+#: strength outside is refused before a plan is written (the launcher would refuse the table row
+#: after the other runs had started).
+PARAM_RANGES = {name: {p: tuple(m["range"]) for p, m in EFFECTS[name]["params"].items() if m.get("range")}
+                for name in LIBRARY}
 
 
 def neutral_strength(effect, param, base_effects, base_params):

@@ -4,8 +4,10 @@ Definition (docs/effects_api.md): every ``yade_scripts/effects/<name>.py`` defin
 name), SUMMARY, PARAMS {param: {default, range [lo, hi], units, doc}} and ``apply(spec, **params)``
 which changes the pure-Python SceneSpec. Optional keys: ``choices`` (allowed values, e.g. of a
 string switch) and ``omit_default`` (True: a parameter left at its default is not recorded, so
-adding a switch leaves existing runs' ``effects`` unchanged; apply() must default it). No
-registry to edit: files are discovered. Effects are applied in the order listed in
+adding a switch leaves existing runs' ``effects`` unchanged; apply() must default it). Optional
+module attribute DIAGNOSIS {strength: a PARAMS key, absent_at: a number or a dotted params key,
+plan: [two strengths in range]} makes the effect a default candidate of ``scoria diagnose``
+(``listing()``, ``launch.py effects --json``). No registry to edit: files are discovered. Effects are applied in the order listed in
 ``params['effects']``.
 
 Example
@@ -39,8 +41,37 @@ def available():
             mod = importlib.import_module(f"{__name__}.{name}")
             if getattr(mod, "NAME", None) != name:
                 raise EffectError(f"effects/{fname}: NAME must be '{name}'", name)
+            _check_diagnosis(fname, mod)
             out[name] = mod
     return out
+
+
+def _check_diagnosis(fname, mod):
+    diag = getattr(mod, "DIAGNOSIS", None)
+    if diag is None:
+        return
+    param = diag.get("strength")
+    meta = mod.PARAMS.get(param)
+    if meta is None or not meta.get("range"):
+        raise EffectError(f"effects/{fname}: DIAGNOSIS strength {param!r} is not a PARAMS key with a range", mod.NAME)
+    lo, hi = meta["range"]
+    plan = diag.get("plan")
+    if not (isinstance(plan, list) and len(plan) == 2 and all(lo <= v <= hi for v in plan)):
+        raise EffectError(f"effects/{fname}: DIAGNOSIS plan must be two strengths within [{lo}, {hi}]", mod.NAME)
+    if not isinstance(diag.get("absent_at"), (int, float, str)):
+        raise EffectError(f"effects/{fname}: DIAGNOSIS absent_at must be a number or a dotted params key", mod.NAME)
+
+
+def listing():
+    """Machine-readable listing of every effect: {name: {summary, params, diagnosis}} (JSON-able;
+    ``diagnosis`` is None for an effect that is no default candidate of scoria diagnose).
+
+    >>> sorted(listing()["rolling_resistance"]["diagnosis"])
+    ['absent_at', 'plan', 'strength']
+    """
+    return {name: {"summary": mod.SUMMARY, "params": mod.PARAMS,
+                   "diagnosis": getattr(mod, "DIAGNOSIS", None)}
+            for name, mod in available().items()}
 
 
 def validate(requested):

@@ -40,6 +40,8 @@ PARAMS = {
     "sphericity": {"default": 0.81, "range": [0.72, 1.0], "units": "-",
                    "doc": "Wadell projected sphericity Da/Dc of the two-sphere clump template (eq. 1)"},
 }
+#: scoria diagnose (docs/effects_api.md): sphericity 1 is a single sphere
+DIAGNOSIS = {"strength": "sphericity", "absent_at": 1.0, "plan": [0.9, 0.81]}
 
 
 def dyad_sphericity(d, r=1.0):

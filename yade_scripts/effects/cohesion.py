@@ -30,6 +30,8 @@ PARAMS = {
                  "doc": "normal = shear cohesion of grain contacts (adhesion = strength * min(R1,R2)^2), "
                         "real Pa (multiplied by the profile's density scaling)"},
 }
+#: scoria diagnose (docs/effects_api.md): strength 0 is no bond
+DIAGNOSIS = {"strength": "strength", "absent_at": 0.0, "plan": [5000.0, 15000.0]}
 
 
 def apply(spec, strength):

@@ -46,6 +46,8 @@ PARAMS = {
                "omit_default": True,
                "doc": "R_roll: yade_min = min(R1, R2); pfc_effective = R1 R2/(R1 + R2) (R at walls)"},
 }
+#: scoria diagnose (docs/effects_api.md): mu_r 0 is no rolling moment
+DIAGNOSIS = {"strength": "mu_r", "absent_at": 0.0, "plan": [0.3, 0.6]}
 
 
 def apply(spec, mu_r, radius="yade_min"):

@@ -29,6 +29,8 @@ PARAMS = {
     "alpha_ktw": {"default": 2.0, "range": [0.1, 10.0], "units": "-",
                   "doc": "twisting stiffness ktw = alpha_ktw * ks * R1 * R2"},
 }
+#: scoria diagnose (docs/effects_api.md): eta_twist 0 is no twisting moment
+DIAGNOSIS = {"strength": "eta_twist", "absent_at": 0.0, "plan": [0.25, 0.5]}
 
 
 def apply(spec, eta_twist, alpha_ktw):

@@ -25,6 +25,8 @@ PARAMS = {
     "mu_w": {"default": 0.3, "range": [0.0, 1.0], "units": "-",
              "doc": "wall friction coefficient; CohFrictMat frictionAngle = atan(mu_w) for walls"},
 }
+#: scoria diagnose (docs/effects_api.md): absent when mu_w is the base model's walls.mu
+DIAGNOSIS = {"strength": "mu_w", "absent_at": "walls.mu", "plan": [0.35, 0.0]}
 
 
 def apply(spec, mu_w):
