@@ -85,6 +85,9 @@ def test_cli_writes_contract_json(tmp_path, capsys):
         assert key in data
     assert abs(data["angle_of_repose_deg"] - 31.0) < 1.0
     assert set(data["angle_of_repose_methods"]) >= {"cone_fit", "height_diameter"}
+    # the side view is the analysis' figure (the yade side only exports spheres): a real PNG
+    png = (run / "repose" / "heap.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
 
 
 def test_cli_bad_input_exit_2_nothing_written(tmp_path, capsys):

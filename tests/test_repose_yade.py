@@ -151,8 +151,9 @@ def test_heaps_are_at_rest_and_exported_per_contract(trio):
         # The cylinder was lifted clear of the fill, and at most a few grains ran off the floor.
         assert meta["repose"]["lift_distance"] > meta["repose"]["fill_top"]
         assert meta["repose"]["lost_grains"]["mass_fraction"] < 0.1
-        for name in ("spheres.txt", "contacts.csv", "wall_contacts.csv", "specimen.vtu", "heap.png"):
+        for name in ("spheres.txt", "contacts.csv", "wall_contacts.csv", "specimen.vtu"):
             assert (run / name).stat().st_size > 0, name
+        assert not (run / "heap.png").exists()       # drawn by `scoria repose`, not by the export
         assert res["run"]["mu_r"] == pytest.approx(mu_r)
 
 

@@ -28,7 +28,7 @@ import os
 import numpy as np
 
 from .errors import ScoriaInputError
-from .repose import measure_run
+from .repose import draw_side_view, measure_run
 from .runs import find_run_folders
 
 PAPER_CHOICE = (0.7, 0.6)      # mu_f, mu_r adopted by the paper (section 3)
@@ -325,15 +325,6 @@ def plot_map(cal, path, title=""):
     fig.tight_layout()
     save_figure(fig, path, dpi=130)
     plt.close(fig)
-
-
-def draw_side_view(ax, x, z, r, color="sienna"):
-    """Draw spheres as circles of their true radius (data units) in the x-z plane of ``ax``."""
-    from matplotlib.collections import EllipseCollection
-    d = 2.0 * np.asarray(r)
-    ax.add_collection(EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=np.column_stack([x, z]),
-                                        offset_transform=ax.transData, facecolors=color,
-                                        edgecolors="none", alpha=0.6))
 
 
 def plot_figure6(cal, path, max_cols=9, title=""):

@@ -326,6 +326,56 @@ def measure_run(run_dir, n_sectors=8):
     return res
 
 
+def draw_side_view(ax, x, z, r, color="sienna"):
+    """Draw spheres as circles of their true radius (data units) in the x-z plane of ``ax``."""
+    from matplotlib.collections import EllipseCollection
+    d = 2.0 * np.asarray(r)
+    ax.add_collection(EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=np.column_stack([x, z]),
+                                        offset_transform=ax.transData, facecolors=color,
+                                        edgecolors="none", alpha=0.6))
+
+
+def plot_heap(centres, radii, res, path, title=""):
+    """heap.png: side view of a heap (spheres projected on the x-z plane through the axis, at
+    their true radius) with the measured surface profile (median ring heights, both sides) and the
+    cone of the reported angle through the heap's mid-height profile point."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from .atomic import save_figure
+    c = np.asarray(centres, float)
+    r = np.asarray(radii, float)
+    x = c[:, 0] - res["axis_xy"][0]
+    z0 = res["floor_z"]
+    xmax = float(np.max(np.abs(x) + r))
+    ztop = float(np.max(c[:, 2] + r) - z0) * 1.15
+    fig, ax = plt.subplots(figsize=(7, min(5.0, max(2.0, 6.0 * ztop / (2 * xmax) + 1.3))))
+    draw_side_view(ax, x, c[:, 2] - z0, r)
+    ring_r = np.asarray(res["profile"]["r"], float)
+    prof = np.asarray(res["profile"]["h"], float)
+    ok = np.isfinite(prof)
+    for sign in (-1.0, 1.0):
+        ax.plot(sign * ring_r[ok], prof[ok], "k.", ms=3, label="surface profile (median of sectors)" if sign > 0 else None)
+    theta = res["angle_of_repose_deg"]
+    r_toe = 0.5 * res["heap_base_diameter"]
+    t = math.tan(math.radians(theta))
+    rr = np.array([0.0, r_toe])
+    for sign in (-1.0, 1.0):
+        ax.plot(sign * rr, res["reference_height"] + (r_toe - rr) * t, "b-", lw=1,
+                label=f"{theta:.1f} deg (reported angle) from the toe" if sign > 0 else None)
+    ax.set_xlim(-xmax, xmax)
+    ax.set_ylim(0.0, ztop)
+    ax.set_aspect("equal")
+    ax.axhline(0.0, color="k", lw=1)
+    ax.set_xlabel("x - axis (m)")
+    ax.set_ylabel("height above the floor (m)")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title(title or f"heap side view: angle of repose {theta:.1f} deg", fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path, dpi=120)
+    plt.close(fig)
+
+
 def check_heap(meta, meta_path):
     """Refuse a run whose meta.yaml says it is not a repose heap (``kind: specimen``).
 

@@ -19,7 +19,7 @@ grains spill into a heap that settles to rest.
   Ek / sum(m g Dmin) is below ``equilibrium.kinetic_energy_ratio_max`` (the criterion the
   specimens use; recorded in meta.yaml ``equilibrium``).
 
-The pure-Python parts (``validate_repose``, ``fill_solid_volume``, ``render_side_view``) import no
+The pure-Python parts (``validate_repose``, ``fill_solid_volume``) import no
 yade; the builders import it lazily.
 
 Example (inside yade)
@@ -195,37 +195,3 @@ def young_grain_material(spec, params):
     kwargs.update(young=m["E_c"], poisson=m["ks"] / m["kn"], density=grain_density(params),
                   frictionAngle=math.atan(m["mu_f"]))
     return O.materials.append(CohFrictMat(**kwargs))
-
-
-def render_side_view(centres, radii, path, title, floor_z=0.0):
-    """heap.png: the spheres projected on the x-z plane as circles of their radius (matplotlib).
-
-    Pure matplotlib (the yade scripts never import the analysis package). Writes to a temporary
-    name then renames.
-    """
-    import os
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-    from matplotlib.collections import EllipseCollection
-    c = np.asarray(centres, float)
-    d = 2.0 * np.asarray(radii, float)
-    xmax = float(np.max(np.abs(c[:, 0]) + d / 2))
-    ztop = float(np.max(c[:, 2] + d / 2)) * 1.1
-    fig, ax = plt.subplots(figsize=(7, min(5.0, max(2.0, 6.0 * (ztop - floor_z) / (2 * xmax) + 1.3))))
-    ax.add_collection(EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=c[:, [0, 2]],
-                                        offset_transform=ax.transData, facecolors="sienna",
-                                        edgecolors="none", alpha=0.6))
-    ax.set_xlim(-xmax, xmax)
-    ax.set_ylim(floor_z, ztop)
-    ax.set_aspect("equal")
-    ax.axhline(floor_z, color="k", lw=1)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("z (m)")
-    ax.set_title(title, fontsize=8)
-    fig.tight_layout()
-    tmp = f"{path}.part{os.getpid()}.png"
-    fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    os.replace(tmp, path)

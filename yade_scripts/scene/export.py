@@ -131,15 +131,13 @@ def _write(folder, name, text):
         fh.write(text)
 
 
-def export_run(out_dir, kind, params, extra_meta, walls_by_id, render=None):
+def export_run(out_dir, kind, params, extra_meta, walls_by_id):
     """Write the run folder ``out_dir`` (replacement rule in the module docstring); return its path.
 
     ``extra_meta`` is merged into meta.yaml after the standard keys (format_version, kind, name,
     sample, profile, seed, params, yade_version, steps, simulated_time, n_spheres); the caller
     supplies effects, gsd_target, size_scale, domain, box, gravity, wall_time, equilibrium,
-    time_saving (and kind-specific keys). ``walls_by_id`` = {body id: wall name}. ``render``, if
-    given, is called with the staging folder to add files of OWN_FILES (e.g. heap.png) before
-    anything is replaced.
+    time_saving (and kind-specific keys). ``walls_by_id`` = {body id: wall name}.
     """
     out_dir = os.path.abspath(out_dir)
     name = os.path.basename(out_dir)
@@ -166,8 +164,6 @@ def export_run(out_dir, kind, params, extra_meta, walls_by_id, render=None):
     if members:
         _write(stage, "members.csv", members)
     _write(stage, "specimen.vtu", _vtu(index))
-    if render is not None:
-        render(stage)
     others = commit_export(out_dir)           # the new export is complete: replace the old one
     if others:
         print(f"[export] {out_dir} also holds {', '.join(others[:6])}"

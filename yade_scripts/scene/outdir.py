@@ -35,7 +35,9 @@ import yaml
 
 from .params import ParamsError
 
-#: The files an export writes (and the only ones it ever replaces or removes).
+#: The files an export writes (and the only ones it ever replaces or removes). heap.png was
+#: written by repose exports until scoria took over the figure (scoria repose RUN writes
+#: RUN/repose/heap.png): kept here so that a new export removes an old export's stale one.
 OWN_FILES = ("spheres.txt", "contacts.csv", "wall_contacts.csv", "members.csv", "specimen.vtu",
              "heap.png", "meta.yaml")
 CHECKPOINT = ".checkpoint"      # a running/killed run's checkpoint (scene/checkpoint.py)

@@ -1,6 +1,7 @@
 """`scoria repose RUN_DIR [--out OUT]`: angle of repose of an exported heap.
 
-Writes ``OUT/analysis.json`` (default ``OUT = RUN_DIR/repose``, its own folder: the
+Writes ``OUT/analysis.json`` and ``OUT/heap.png`` (side view with the measured profile and
+the reported cone; default ``OUT = RUN_DIR/repose``, its own folder: the
 ``scoria analyze`` result in ``RUN_DIR/analysis`` is never touched) with the contract fields
 ``angle_of_repose_deg``, ``angle_of_repose_ci95``, ``angle_of_repose_methods``,
 ``heap_height``, ``heap_base_diameter`` and the per-sector angles (see :mod:`scoria.repose`),
@@ -63,8 +64,14 @@ def run(args):
     meta_path = os.path.join(args.run_dir, "meta.yaml")
     check_heap(read_meta(meta_path), meta_path)
     res = measure_run(args.run_dir, n_sectors=args.sectors)
+    from ..io import read_spheres
+    from ..repose import plot_heap
+    centres, radii = read_spheres(os.path.join(args.run_dir, "spheres.txt"))
     with staged_folder(out, "repose", inputs=[args.run_dir]) as tmp:
         write_json(os.path.join(tmp, "analysis.json"), res)
+        plot_heap(centres, radii, res, os.path.join(tmp, "heap.png"),
+                  title=f"{res['name']}: sample {res.get('sample')}, {res['n_grains']} grains, angle of "
+                        f"repose {res['angle_of_repose_deg']:.1f} deg; side view")
     print(format_table(res))
-    print(f"wrote {os.path.join(out, 'analysis.json')}")
+    print(f"wrote {os.path.join(out, 'analysis.json')} and heap.png")
     return 0
