@@ -638,4 +638,7 @@ def test_scripts_check_the_run_folder_themselves():
     for script in ("specimen.py", "repose.py"):
         text = open(os.path.join(ROOT, "yade_scripts", script)).read()
         main = text[text.index("def main"):]
-        assert main.index("outdir.check(") < main.index("exit_if_exported")
+        assert main.index("script.start(") < main.index("exit_if_exported")
+    shared = open(os.path.join(ROOT, "yade_scripts", "scene", "script.py")).read()
+    start = shared[shared.index("def start("):shared.index("def common_meta(")]
+    assert start.index("P.validate(") < start.index("outdir.check(") < start.index("sys.exit(2)")

@@ -1,4 +1,4 @@
-"""The final settling stage at the real density (scene/equilibrium.py ``enter_final_stage``).
+"""The final settling stage at the real density (scene/protocol.py ``enter_final_stage``).
 
 A YADE probe builds grains over a floor: A resting on the floor (static, carries its weight),
 B in free flight moving up and sideways with spin, C falling freely, D released on the steep flank
@@ -27,6 +27,7 @@ from yade.wrapper import (CohFrictMat, ForceResetter, InsertionSortCollider, Bo1
     Ip2_CohFrictMat_CohFrictMat_CohFrictPhys, Law2_ScGeom6D_CohFrictPhys_CohesionMoment,
     NewtonIntegrator)
 from scene import equilibrium as EQ
+from scene import protocol as PR
 
 r = 0.004
 mat = O.materials.append(CohFrictMat(young=1e7 / r, poisson=1.0, density=1780.0,
@@ -62,13 +63,13 @@ params = {"numerics": {"final_dt_safety": 0.3, "final_damping": 0.7, "rattler_qu
           "walls": {"mu": math.tan(0.61)}, "material": {"mu_f": math.tan(0.61)}}
 floor_contact = [i for i in O.bodies[A].intrs() if i.isReal][0]
 floor_contact.phys.shearForce = Vector3(1e-6, 0, 0)
-EQ.set_wall_friction(0.0, math.tan(0.61))            # what the unloading does
+PR.set_wall_friction(0.0, math.tan(0.61))            # what the unloading does
 unload_tan = floor_contact.phys.tangensOfFrictionAngle
 unload_shear = list(floor_contact.phys.shearForce)
-EQ.enter_final_stage(params)
-text = EQ.enter_final_stage(params)    # twice, as a resumed run does
+PR.enter_final_stage(params)
+text = PR.enter_final_stage(params)    # twice, as a resumed run does
 final_tan = floor_contact.phys.tangensOfFrictionAngle
-n_quench = sum(1 for e in O.engines if getattr(e, "label", "") == EQ.RATTLER_QUENCH)
+n_quench = sum(1 for e in O.engines if getattr(e, "label", "") == PR.RATTLER_QUENCH)
 damping = [e.damping for e in O.engines if isinstance(e, NewtonIntegrator)][0]
 dt = O.dt
 O.saveTmp()
@@ -82,7 +83,7 @@ with_q = {"A": st(A), "B": st(B), "C": st(C), "D": st(D),
           "A_weight_carried": O.forces.f(A)[2] / (O.bodies[A].state.mass * 9.81),
           "D_weight_carried": O.forces.f(D)[2] / (O.bodies[D].state.mass * 9.81)}
 O.loadTmp()
-O.engines = [e for e in O.engines if getattr(e, "label", "") != EQ.RATTLER_QUENCH]
+O.engines = [e for e in O.engines if getattr(e, "label", "") != PR.RATTLER_QUENCH]
 O.run(steps, True)
 without_q = {"A": st(A), "B": st(B), "D": st(D)}
 d_start = list(O.bodies[D].state.refPos)
@@ -96,7 +97,7 @@ O.run(1, True)
 e_before = st(E)
 e_force = list(O.forces.f(E))
 e_real = sum(1 for i in O.bodies[E].intrs() if i.isReal)
-EQ._rattler_quench([O.bodies[E]], Vector3(0, 0, -9.81))
+PR._rattler_quench([O.bodies[E]], Vector3(0, 0, -9.81))
 e_after = st(E)
 # skeleton kinetic energy (the unscaled hand-over): G sits in the groove of two fixed grains (2
 # contacts) and moves; every other dynamic grain has at most 1 contact (E: 1, A: floor only).

@@ -14,34 +14,19 @@ run.checkpoint_interval_s > 0):
   heap  the grains run out and the heap comes to rest (the same criterion, within
         repose.max_settle_time of simulated time);
 then export: spheres.txt, contacts.csv, wall_contacts.csv, meta.yaml (``repose`` block),
-specimen.vtu, heap.png (side view drawn from the exported spheres).
+specimen.vtu (the side view heap.png is drawn by `scoria repose RUN`).
 Exit 0 exported, 2 bad parameters (checked before any scene is built), 3 not settled (nothing
 exported).
 """
 import os
 import sys
-import time
 
 # under yade, __file__ is /usr/bin/yade: the script path is sys.argv[0]
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 
 import numpy as np  # noqa: E402
-import yaml  # noqa: E402
-
 from scene import params as P  # noqa: E402
-from scene import cloud, cylinder, gsd, outdir, table  # noqa: E402
-
-
-def _args():
-    """(params, out_dir, where) from the command line or the yade-batch table row."""
-    if len(sys.argv) >= 3:
-        with open(sys.argv[1]) as fh:
-            return yaml.safe_load(fh), sys.argv[2], sys.argv[1]
-    row, where, path = table.current_row()
-    if row is None:
-        raise P.ParamsError("usage: yade -n -x repose.py RESOLVED.yaml OUT_DIR (or run by yade-batch)")
-    params = P.resolve("repose", None, None, table_row=row, table_where=where)
-    return params, table.run_folder(P.ROOT, path, row["description"]), where
+from scene import cloud, cylinder, gsd, script  # noqa: E402
 
 
 def build(params, spec, rep):
@@ -87,46 +72,32 @@ def grain_top():
 def lift(params, rep, state, ckpt):
     """Raise the cylinder by state['lift_distance'] at the lift speed (progress, checkpoints)."""
     from yade import O
-    from scene.equilibrium import save_checkpoint
+    from scene.runner import StageRunner
     engine = [e for e in O.engines if e.label == "lift"][0]
     engine.dead = False
     z0, dist, speed = state["z_cyl0"], state["lift_distance"], rep["lift_speed"]
     cyl0 = state["cyl_ids"][0]
-    t0 = time.time() - state["wall_time"]
-    t_prog = t_ckpt = time.time()
-    i0, w0 = O.iter, time.time()
+    runner = StageRunner(params, state, ckpt, "repose lift")
+
+    def progress():
+        done = (O.bodies[cyl0].state.pos[2] - z0) / dist
+        left = (1.0 - done) * dist / speed / O.dt / max(runner.steps_per_s(), 1e-9)
+        return (f"{100 * done:.0f} % lifted, step {O.iter}, t = {O.time:.4g} s, "
+                f"{runner.steps_per_s():.0f} steps/s, ~{left:.0f} s left")
     while O.bodies[cyl0].state.pos[2] - z0 < dist:
-        O.run(200, True)
-        state["wall_time"] = time.time() - t0
-        now = time.time()
-        if now - t_prog >= params["run"]["progress_interval_s"]:
-            t_prog = now
-            done = (O.bodies[cyl0].state.pos[2] - z0) / dist
-            rate = (O.iter - i0) / max(now - w0, 1e-9)
-            left = (1.0 - done) * dist / speed / O.dt / max(rate, 1e-9)
-            print(f"[repose lift] {100 * done:.0f} % lifted, step {O.iter}, t = {O.time:.4g} s, "
-                  f"{rate:.0f} steps/s, ~{left:.0f} s left", flush=True)
-        if ckpt and params["run"]["checkpoint_interval_s"] > 0 and \
-                now - t_ckpt >= params["run"]["checkpoint_interval_s"]:
-            t_ckpt = now
-            save_checkpoint(ckpt, state)
-            print(f"[repose lift] checkpoint saved at step {O.iter} in {ckpt}", flush=True)
+        runner.run(200)
+        runner.progress_if_due(progress)
+        runner.checkpoint_if_due()
     engine.dead = True
     for i in state["cyl_ids"]:
         O.bodies[i].state.vel = (0, 0, 0)
 
 
 def main():
-    try:
-        params, out_dir, where = _args()
-        P.validate(params)
-        rep = cylinder.validate_repose(params, where=where)
-        outdir.check(out_dir, "repose", option="--out" if len(sys.argv) >= 3 else f"{where}: run folder")
-    except (P.ParamsError, table.TableError, cylinder.ReposeParamsError, OSError, yaml.YAMLError) as exc:
-        print(f"error: {exc}".replace("\n", " "), file=sys.stderr, flush=True)
-        sys.exit(2)
+    params, out_dir, rep = script.start(
+        "repose", check=lambda params, source: cylinder.validate_repose(params, where=source),
+        errors=(cylinder.ReposeParamsError,))
     from yade import O
-    from scene.builder import GRAVITY, rotational_dt_bound
     from scene.checkpoint import exit_if_exported, resume_or_build
     from scene.equilibrium import NotSettled, exit_not_settled, run_to_equilibrium
     from scene.export import export_run
@@ -172,25 +143,13 @@ def main():
     pos = np.array([[b.state.pos[k] for k in range(3)] for b in spheres])
     rad = np.array([b.shape.radius for b in spheres])
     lo, hi = (pos - rad[:, None]).min(axis=0), (pos + rad[:, None]).max(axis=0)
-    sieve, passing = P.target_gsd(params)
-    wall_time = state["wall_time"] + state.get("build_time", 0.0)
-    particle_steps = len(spheres) * O.iter / max(wall_time, 1e-9)
     mat = params["material"]
     half = rep["floor_half_size"]
-    meta = {
-        "effects": spec.applied,
-        "gsd_target": {"sieve_mm": sieve, "passing_percent": passing},
-        "size_scale": params["specimen"]["size_scale"],
-        "domain": {"min": [float(lo[0]), float(lo[1]), 0.0], "max": [float(hi[0]), float(hi[1]), float(hi[2])]},
-        "box": {"min": [-half, -half, 0.0], "max": [half, half, float(state["cylinder_height"])]},
-        "gravity": list(GRAVITY),
-        "wall_time": float(wall_time),
-        "equilibrium": heap_eq,
-        "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_safety=params["numerics"]["dt_safety"],
-                            dt_rotational_bound=float(rotational_dt_bound(params))),
-        "scaling": P.describe_scaling(params),
-        "performance": {"particle_steps_per_s": float(particle_steps), "steps": int(O.iter),
-                        "run_wall_time": float(wall_time)},
+    meta = script.common_meta(
+        params, spec, state, heap_eq, n_spheres=len(spheres),
+        domain={"min": [float(lo[0]), float(lo[1]), 0.0], "max": [float(hi[0]), float(hi[1]), float(hi[2])]},
+        box={"min": [-half, -half, 0.0], "max": [half, half, float(state["cylinder_height"])]})
+    meta.update({
         "repose": {
             "cylinder_radius": rep["cylinder_radius"], "cylinder_height": float(state["cylinder_height"]),
             "segments": rep["segments"], "fill_height_target": rep["fill_height"],
@@ -209,15 +168,12 @@ def main():
             "at_rest": heap_eq["met"], "rest_criterion": heap_eq["criterion"],
             "mu_f": mat["mu_f"], "mu_r": spec.applied.get("rolling_resistance", {}).get("mu_r", 0.0),
         },
-    }
-    title = (f"{os.path.basename(os.path.abspath(out_dir))}: {params['sample']}, profile {params['profile']}, "
-             f"mu_f = {mat['mu_f']:g}, mu_r = {meta['repose']['mu_r']:g}, seed {params['seed']}, "
-             f"{len(spheres)} spheres; side view")
-    # heap.png is drawn into the export's staging folder: it is replaced with the rest, complete
-    export_run(out_dir, "repose", params, meta, {int(k): v for k, v in state["walls"].items()},
-               render=lambda stage: cylinder.render_side_view(pos, rad, os.path.join(stage, "heap.png"), title))
+    })
+    # the side view (heap.png) is drawn by the analysis: scoria repose RUN -> RUN/repose/heap.png
+    export_run(out_dir, "repose", params, meta, {int(k): v for k, v in state["walls"].items()})
     print(f"[repose] exported {len(spheres)} spheres to {out_dir}: {O.iter} steps, {O.time:.4g} s "
-          f"simulated, {wall_time:.1f} s wall, {particle_steps:.3g} particle-steps/s", flush=True)
+          f"simulated, {meta['wall_time']:.1f} s wall, "
+          f"{meta['performance']['particle_steps_per_s']:.3g} particle-steps/s", flush=True)
 
 
 main()

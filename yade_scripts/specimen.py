@@ -7,7 +7,7 @@ the run folder is runs/<table name>/<description>/).
 
 Steps: sizes sampled by mass from the (profile-truncated) sieve curve for a deposit that settles to
 ~target_height; a loose cloud just above the floor; settle under gravity to the equilibrium
-criterion (scene/equilibrium.py); measure the top (scene/surface.py); export (scene/export.py).
+criterion (scene/protocol.py: deposit, unloading, final settling); measure the top (scene/surface.py); export (scene/export.py).
 Exit 0 exported, 2 bad parameters (nothing run), 3 not settled within the hard limit (nothing
 exported). Re-running the same command after a kill resumes from OUT_DIR/.checkpoint.
 """
@@ -18,23 +18,9 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 
 import numpy as np  # noqa: E402
-import yaml  # noqa: E402
-
 from scene import params as P  # noqa: E402
-from scene import cloud, gsd, outdir, surface, table  # noqa: E402
+from scene import cloud, gsd, script, surface  # noqa: E402
 from scene.spec import spec_from_params  # noqa: E402
-
-
-def _args():
-    """(params, out_dir, where) from the command line or the yade-batch table row."""
-    if len(sys.argv) >= 3:
-        with open(sys.argv[1]) as fh:
-            return yaml.safe_load(fh), sys.argv[2], "--out"
-    row, where, path = table.current_row()
-    if row is None:
-        raise P.ParamsError("usage: yade -n -x specimen.py RESOLVED.yaml OUT_DIR (or run by yade-batch)")
-    params = P.resolve("specimen", None, None, table_row=row, table_where=where)
-    return params, table.run_folder(P.ROOT, path, row["description"]), f"{where}: run folder"
 
 
 def build(params, spec):
@@ -64,19 +50,13 @@ def build(params, spec):
 
 
 def main():
-    try:
-        params, out_dir, where = _args()
-        P.validate(params)
-        outdir.check(out_dir, "specimen", option=where)     # before any work (the launcher did too)
-    except (P.ParamsError, table.TableError, OSError, yaml.YAMLError) as exc:
-        print(f"error: {exc}", file=sys.stderr, flush=True)
-        sys.exit(2)
+    params, out_dir, _ = script.start("specimen")
     from yade import O
     from yade.wrapper import Sphere
-    from scene.builder import GRAVITY, rotational_dt_bound
     from scene.checkpoint import exit_if_exported, resume_or_build
-    from scene.equilibrium import NotSettled, exit_not_settled, settle
+    from scene.equilibrium import NotSettled, exit_not_settled
     from scene.export import export_run
+    from scene.protocol import settle
     exit_if_exported(params, out_dir, "specimen")
     print("[specimen] " + P.describe_scaling(params), flush=True)
     spec = spec_from_params(params)
@@ -93,42 +73,28 @@ def main():
     side = sp["box_side"]
     top = surface.top_height(c, r, (0, 0), (side, side), 0.0, column=state["d_max"],
                              percentile=sp["top_percentile"])
-    sieve, passing = P.target_gsd(params)
-    wall_time = state["wall_time"] + state.get("build_time", 0.0)
-    steps_per_s = O.iter / max(state["wall_time"], 1e-9)      # the DEM loop only
-    meta = {
-        "effects": spec.applied,
-        "gsd_target": {"sieve_mm": sieve, "passing_percent": passing},
-        "size_scale": sp["size_scale"],
-        "domain": {"min": [0.0, 0.0, 0.0], "max": [side, side, top]},
-        "box": {"min": [0.0, 0.0, 0.0], "max": [side, side, state["box_top"]]},
-        "gravity": list(GRAVITY),
-        "wall_time": float(wall_time),
-        "equilibrium": eq,
-        "time_saving": dict(spec.time_saving, dt=float(O.dt), dt_deposit=state["dt_deposit"],
-                            dt_safety=params["numerics"]["dt_safety"],
-                            dt_rotational_bound=float(rotational_dt_bound(params)),
-                            unloaded_to_real_density="final_equilibrium" in state
-                            and params["numerics"]["density_scaling"] > 1.0,
-                            final_stage=state.get("final_stage"),
-                            unload_steps_per_halving=params["numerics"]["unload_steps"],
-                            deposit_steps=state["deposit_steps"],
-                            steps_after_deposit=int(O.iter) - state["deposit_steps"]),
-        "deposit_equilibrium": state["deposit_equilibrium"],
-        "height_rule": f"top = {sp['top_percentile']:g}th percentile of the highest z+r in "
-                       f"Dmax x Dmax columns ({state['d_max']:.4g} m)",
-        "walls": {"stiffness": "rigid-wall limit: kn_wall = 2 kn, ks_wall = 2 ks (within "
-                               f"{2.0 / params['walls']['young_factor']:.1g})",
-                  "friction": f"min(mu_wall, mu_f) = {min(params['walls']['mu'], params['material']['mu_f']):g}"},
-        "scaling": P.describe_scaling(params),
-        "performance": {"particle_steps_per_s": float(steps_per_s * len(spheres)),
-                        "steps": int(O.iter), "run_wall_time": float(wall_time)},
-    }
+    meta = script.common_meta(params, spec, state, eq, n_spheres=len(spheres),
+                              domain={"min": [0.0, 0.0, 0.0], "max": [side, side, top]},
+                              box={"min": [0.0, 0.0, 0.0], "max": [side, side, state["box_top"]]})
+    meta["time_saving"].update(dt_deposit=state["dt_deposit"],
+                               unloaded_to_real_density="final_equilibrium" in state
+                               and params["numerics"]["density_scaling"] > 1.0,
+                               final_stage=state.get("final_stage"),
+                               unload_steps_per_halving=params["numerics"]["unload_steps"],
+                               deposit_steps=state["deposit_steps"],
+                               steps_after_deposit=int(O.iter) - state["deposit_steps"])
+    meta["deposit_equilibrium"] = state["deposit_equilibrium"]
+    meta["height_rule"] = (f"top = {sp['top_percentile']:g}th percentile of the highest z+r in "
+                           f"Dmax x Dmax columns ({state['d_max']:.4g} m)")
+    meta["walls"] = {"stiffness": "rigid-wall limit: kn_wall = 2 kn, ks_wall = 2 ks (within "
+                                  f"{2.0 / params['walls']['young_factor']:.1g})",
+                     "friction": f"min(mu_wall, mu_f) = {min(params['walls']['mu'], params['material']['mu_f']):g}"}
     export_run(out_dir, "specimen", params, meta,
                {int(k): v for k, v in state["walls"].items()})
+    perf = meta["performance"]
     print(f"[specimen] exported {len(spheres)} spheres to {out_dir}: top {top:.4g} m, "
-          f"{O.iter} steps, {O.time:.4g} s simulated, {wall_time:.1f} s wall, "
-          f"{steps_per_s * len(spheres):.3g} particle-steps/s", flush=True)
+          f"{O.iter} steps, {O.time:.4g} s simulated, {meta['wall_time']:.1f} s wall, "
+          f"{perf['particle_steps_per_s']:.3g} particle-steps/s", flush=True)
 
 
 main()

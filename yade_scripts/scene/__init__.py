@@ -2,8 +2,10 @@
 
 Pure-Python modules (importable without yade): params, gsd, spec, cloud, surface, table, outdir,
 packing. YADE modules (import inside yade only): builder (materials, walls, engines, grains, time
-step), equilibrium (criterion, stage runner, the time-saving protocol), checkpoint (resume, skip
-of finished runs), export, cylinder (repose), rolling_radius. Import what you use from its module,
+step), runner (the stage runner: stepping, progress lines, checkpoints), equilibrium (the
+criterion and its loop), protocol (the specimen's stages: deposit, unloading, final settling),
+checkpoint (save, load, resume, skip of finished runs), export, cylinder (repose),
+rolling_radius. Import what you use from its module,
 so that a reader (and a tool) can follow every call.
 
 Example (inside yade)

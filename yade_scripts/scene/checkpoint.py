@@ -12,6 +12,7 @@ Example (inside yade)
 ---------------------
 >>> state, ckpt = resume_or_build(params, out_dir, lambda: build(params, spec), "specimen")  # doctest: +SKIP
 """
+import json
 import os
 import shutil
 import sys
@@ -20,7 +21,6 @@ import time
 import yaml
 
 from . import params as P
-from .equilibrium import load_checkpoint
 
 
 def exit_if_exported(params, out_dir, label):
@@ -85,3 +85,29 @@ def resume_or_build(params, out_dir, build, label):
             os.makedirs(ckpt, exist_ok=True)
             P.dump(params, os.path.join(ckpt, "params.yaml"))
     return state, (ckpt if use else None)
+
+
+def save_checkpoint(checkpoint_dir, state):
+    """O.save the scene and dump ``state`` (JSON) into ``checkpoint_dir`` atomically."""
+    os.makedirs(checkpoint_dir, exist_ok=True)
+    tmp = os.path.join(checkpoint_dir, "scene.part.yade.gz")
+    from yade import O
+    O.save(tmp)
+    os.replace(tmp, os.path.join(checkpoint_dir, "scene.yade.gz"))
+    tmpj = os.path.join(checkpoint_dir, "state.part.json")
+    with open(tmpj, "w") as fh:
+        json.dump(state, fh)
+    os.replace(tmpj, os.path.join(checkpoint_dir, "state.json"))
+
+
+def load_checkpoint(checkpoint_dir):
+    """O.load a checkpoint; return its state dict, or None if there is none."""
+    scene = os.path.join(checkpoint_dir, "scene.yade.gz")
+    sfile = os.path.join(checkpoint_dir, "state.json")
+    if not (os.path.isfile(scene) and os.path.isfile(sfile)):
+        return None
+    with open(sfile) as fh:
+        state = json.load(fh)
+    from yade import O
+    O.load(scene)
+    return state
