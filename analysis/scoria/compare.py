@@ -154,41 +154,6 @@ def compare(observables, runs):
             "effects": runs[0]["effects"] if runs else {}, "runs": [r["id"] for r in runs]}
 
 
-def _fmt(v, s, units):
-    u = "" if units in ("", "1") else f" {units}"
-    return f"{v:.4g} ± {s:.2g}{u}"
-
-
-def report_text(result, measurements_path=""):
-    """The comparison as text lines for the terminal."""
-    lines = [f"model: {effects_label(result['effects'])}; runs: {', '.join(result['runs'])}",
-             f"{'observable':<44} {'measured':>22} {'simulated':>22} {'residual':>9}"]
-    for r in result["rows"]:
-        if "x" in r:
-            rr = np.asarray(r["residual"])
-            worst = int(np.argmax(np.abs(rr)))
-            lines.append(f"{r['observable']:<44} {'curve, ' + str(r['n_points']) + ' points':>22} "
-                         f"{'chi2 ' + format(r['chi2'], '.3g'):>22} {rr[worst]:>+9.2f}  "
-                         f"(worst at {r['x'][worst]:g} {r['x_units']})")
-            lines.extend("    " + s for s in r["localisation"])
-        else:
-            lines.append(f"{r['observable']:<44} {_fmt(r['measured'], r['sigma_meas'], r['units']):>22} "
-                         f"{_fmt(r['simulated'], r['sigma_sim'], r['units']):>22} {r['residual']:>+9.2f}")
-        if r["n_runs"] >= 1:
-            lines.append(f"    simulated sigma: {r['sim_sigma_source']} ({r['n_runs']} run(s))")
-    for m in result["missing"]:
-        lines.append(f"no simulation counterpart: {m['observable']} ({m['reason']})")
-    if result["unmeasured"]:
-        lines.append("simulated but not measured: " + ", ".join(result["unmeasured"]))
-    lines.extend("note: " + n for n in result["notes"])
-    verdict = ("the model FAILS to reproduce the measurements" if result["fails"]
-               else "the model is consistent with the measurements")
-    lines.append(f"chi2 = {result['chi2']:.3g} for {result['dof']} points, chi2/dof = "
-                 f"{result['chi2_per_dof']:.3g}, p = {result['p_value']:.2g}: {verdict} "
-                 f"(fails when p < {P_FAIL})" + (f" [{measurements_path}]" if measurements_path else ""))
-    return lines
-
-
 def residual_figure(result, path, title=""):
     """Normalised residuals of every compared point against the +-1 and +-2 sigma bands."""
     import matplotlib

@@ -382,28 +382,6 @@ def _separating(a, b, labels, sigma, extra, neutral):
     return best
 
 
-def report_lines(result):
-    """The diagnosis as a table for the terminal."""
-    b = result["baseline"]
-    lines = [f"baseline: chi2 = {b['chi2']:.3g} for {b['dof']} points, chi2/dof = {b['chi2_per_dof']:.3g},"
-             f" p = {b['p_value']:.2g} ({'acceptable' if b['acceptable'] else 'FAILS'}; threshold p >= {P_ACCEPT})",
-             f"{'candidate':<22} {'best chi2/dof':>13} {'p':>8} {'explained':>9} {'fitted strength (1 sigma)':>34}"
-             f" {'95 % interval':>16}  fixes / worsens"]
-    for r in result["candidates"]:
-        edge = (" (edge of the searched range)" if r["at_edge"] else "") + (
-            " (extrapolated beyond the plan's strengths)" if r.get("extrapolated") else "") + (
-            " (Delta chi2 = 1 set not connected: envelope)" if r.get("disjoint") else "")
-        lines.append(f"{r['candidate']:<22} {r['chi2_per_dof']:>13.3g} {r['p_value']:>8.2g} "
-                     f"{100 * r['explained']:>8.0f}% {r['strength']:>14.4g} ± {r['strength_sigma']:<8.2g}"
-                     f"[{r['interval'][0]:.3g}, {r['interval'][1]:.3g}]{edge} "
-                     + (f"[{r['interval_95'][0]:.3g}, {r['interval_95'][1]:.3g}]"
-                        + (" (edge)" if r.get("at_edge_95") else "") if "interval_95" in r else "")
-                     + f"  fixes: {', '.join(r['fixes']) or '-'}; worsens: {', '.join(r['worsens']) or '-'}")
-    lines.extend(f"warning: {w}" for w in result.get("warnings", []))
-    lines.append(f"verdict: {result['verdict']}: {result['message']}")
-    return lines
-
-
 def as_json(result):
     """The diagnosis without internal objects (for ``diagnosis.json``)."""
     out = {k: v for k, v in result.items() if k != "candidates"}

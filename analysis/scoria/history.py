@@ -65,17 +65,6 @@ def rms(residual):
     return float(np.sqrt(np.mean(r ** 2)))
 
 
-def summary_lines(records):
-    """One text line per record: number, date, effect set, chi^2/dof."""
-    out = []
-    for i, rec in enumerate(records, 1):
-        c = rec["chi2_per_dof"]
-        out.append(f"{i:>3}  {rec.get('date', ''):<25} chi2/dof = "
-                   f"{'n/a' if c is None else format(c, '.3g'):>8} (dof {rec.get('dof', '?')})  "
-                   f"{rec.get('label', '')}  runs: {', '.join(rec.get('runs', [])[:4])}")
-    return out
-
-
 def history_figure(records, path, title=""):
     """Two panels: chi^2/dof per record (log scale) and |residual| (rms for curves) per observable."""
     import matplotlib

@@ -54,6 +54,22 @@ MAIN_FILES = {"analyze": "analysis.json", "psd": "analysis.json", "repose": "ana
               "compare": "compare.json"}
 LEGACY_EXTENSIONS = (".json", ".png", ".svg", ".pdf", ".csv")
 
+#: Default output of each command, named for what it holds: inside the input folder for a command
+#: on one run or sweep (``RUN/analysis``), in the working directory for one over several
+#: (``./compare``); ``report`` and ``measurements from-runs`` take an explicit ``--out``.
+DEFAULT_OUTPUT = {"analyze": "analysis", "psd": "psd", "repose": "repose", "calibrate": "calibration",
+                  "compare": "compare", "diagnose": "diagnosis.json"}
+
+
+def default_output(command, input_dir=None):
+    """Where ``command`` writes when ``--out`` is not given (:data:`DEFAULT_OUTPUT`).
+
+    >>> default_output("analyze", "runs/sample1"), default_output("compare")
+    ('runs/sample1/analysis', 'compare')
+    """
+    name = DEFAULT_OUTPUT[command]
+    return os.path.join(input_dir, name) if input_dir is not None else name
+
 
 def _inside(path, folder):
     """True when ``path`` is ``folder`` or lies below it (both real paths)."""

@@ -10,7 +10,7 @@ import sys
 
 from .. import options
 from ..atomic import write_json
-from ..outputs import check_folder, staged_folder
+from ..outputs import check_folder, default_output, staged_folder
 from ._shared import MAX_PSD_POINTS, PSD_BYTES_PER_POINT, add_domain_cmc_arguments, jsonable, load_packing_and_cmc, psd_points  # noqa: F401
 
 EPILOG = """\
@@ -57,9 +57,10 @@ def register(sub):
 
 
 def run(args):
-    from ..analyze import analyze, summary_table
+    from ..analyze import analyze
+    from ..text import analysis_summary
 
-    out_dir = args.out or os.path.join(args.run_dir, "analysis")
+    out_dir = args.out or default_output("analyze", args.run_dir)
     check_folder(out_dir, "analyze", inputs=[args.run_dir])       # before any work
     packing, cmc = load_packing_and_cmc(args, contact_tolerance=args.contact_tolerance)
     with staged_folder(out_dir, "analyze", inputs=[args.run_dir]) as tmp:
@@ -71,7 +72,7 @@ def run(args):
             from ..figures import draw_all
             res["figures"] = [os.path.basename(p) for p in draw_all([res], tmp)]
         write_json(os.path.join(tmp, "analysis.json"), jsonable(res))
-    print(summary_table(res))
+    print(analysis_summary(res))
     print(f"wrote {os.path.join(out_dir, 'analysis.json')}", file=sys.stderr)
     return 0
 

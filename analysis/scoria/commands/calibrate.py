@@ -10,6 +10,7 @@ import os
 
 from .. import options
 from ..atomic import write_json
+from ..text import calibration_report
 
 
 def _angle(text):
@@ -30,36 +31,10 @@ def register(sub):
     p.set_defaults(func=run)
 
 
-def format_report(cal):
-    lines = [f"{'mu_f':>5} {'mu_r':>5} {'seeds':>5} {'AR (deg)':>9} {'+-95%':>6} {'resid':>6}"]
-    for c in cal["cells"]:
-        lines.append(f"{c['mu_f']:5.2f} {c['mu_r']:5.2f} {c['n_seeds']:5d} {c['angle_deg']:9.2f} "
-                     f"{1.96 * c['angle_sigma']:6.2f} {c['surface_residual_deg']:6.2f}")
-    s = cal["surface"]
-    lines.append(f"surface: {s['kind']}: {s['formula']} (deg); residual standard error "
-                 f"{s['residual_standard_error_deg']:.2f} deg, dof {s['dof']}")
-    lines.append(f"target {cal['target_deg']:g} +- {cal['target_sigma_deg']:g} deg; tolerance "
-                 f"sqrt(sigma^2 + model_sigma^2) = {cal['tolerance_deg']:.2f} deg")
-    p = cal["paper_choice"]
-    lines.append(f"paper's pair (0.7, 0.6): AR = {p['angle_deg']:.1f} +- {1.96 * p['angle_sd']:.1f} deg "
-                 f"(95 %), {'consistent' if p['consistent'] else 'NOT consistent'} with the target")
-    c = cal["closest_to_paper"]
-    if c:
-        lines.append(f"closest consistent pair to (0.7, 0.6): mu_f = {c['mu_f']:.2f}, mu_r = {c['mu_r']:.2f} "
-                     f"(AR = {c['angle_deg']:.1f} +- {1.96 * c['angle_sd']:.1f} deg; dAR/dmu_f = "
-                     f"{c['dAR_dmu_f_deg']:.1f}, dAR/dmu_r = {c['dAR_dmu_r_deg']:.1f} deg per unit)")
-    for b in cal["consistent_band"][::max(1, len(cal["consistent_band"]) // 8)]:
-        lines.append(f"  consistent: mu_f = {b['mu_f']:.2f}: mu_r in [{b['mu_r_min']:.2f}, {b['mu_r_max']:.2f}]")
-    lines.append(cal["statement"])
-    for e in cal["excluded"]:
-        lines.append(f"excluded {e['run_dir']}: {e['reason']}")
-    return "\n".join(lines)
-
-
 def run(args):
     from ..calibrate import calibrate, plot_figure6, plot_figure7, plot_map, public
-    from ..outputs import check_folder, staged_folder
-    out = args.out or os.path.join(args.sweep_dir, "calibration")
+    from ..outputs import check_folder, default_output, staged_folder
+    out = args.out or default_output("calibrate", args.sweep_dir)
     check_folder(out, "calibrate", inputs=[args.sweep_dir])            # before any work
     cal = calibrate(args.sweep_dir, args.target, args.sigma)
     name = os.path.basename(os.path.normpath(os.path.abspath(args.sweep_dir)))
@@ -74,6 +49,6 @@ def run(args):
         plot_figure6(cal, os.path.join(tmp, "figure6_heaps.png"),
                      title=f"Figure 6 ({which}):\nheaps, side view of the exported spheres (first seed per cell)")
         write_json(os.path.join(tmp, "calibration.json"), public(cal))
-    print(format_report(cal))
+    print(calibration_report(cal))
     print(f"wrote {out}/calibration.json, figure7_ar_vs_mu_r.png, figure6_heaps.png, calibration_map.png")
     return 0

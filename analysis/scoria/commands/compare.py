@@ -6,18 +6,19 @@ file is only ever appended to, and only when it is a history file already (or ne
 import os
 
 from ..atomic import write_json
-from ..compare import append_history, compare, history_record, report_text, residual_figure
+from ..compare import append_history, compare, history_record, residual_figure
+from ..text import comparison_lines
 from ..runs import load_all
 from ..errors import ScoriaInputError
 from ..measurements import load_measurements
-from ..outputs import check_file, check_folder, staged_folder
+from ..outputs import check_file, check_folder, default_output, staged_folder
 
 
 def register(sub):
     p = sub.add_parser("compare", help="compare runs with measurements: residuals, chi2/dof, history")
     p.add_argument("measurements", help="measurements YAML (see scoria.measurements)")
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
-    p.add_argument("--out", default="compare",
+    p.add_argument("--out", default=default_output("compare"),
                    help="folder for compare.json and residuals.png (default ./compare); an existing one "
                         "is replaced only if it is an earlier 'scoria compare' output")
     p.add_argument("--history", default="model_error_history.jsonl",
@@ -53,7 +54,7 @@ def run(args):
         if result["rows"]:
             residual_figure(result, os.path.join(tmp, "residuals.png"),
                             title=f"{os.path.basename(args.measurements)} vs simulation")
-    for line in report_text(result, args.measurements):
+    for line in comparison_lines(result, args.measurements):
         print(line)
     if not args.no_history:
         append_history(args.history, record)

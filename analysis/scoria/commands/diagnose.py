@@ -11,11 +11,12 @@ import re
 
 from ..atomic import write_json, write_text
 from ..runs import load_all
-from ..diagnose import LIBRARY, as_json, diagnose_runs, parse_candidate, plan_tables, report_lines
+from ..diagnose import LIBRARY, as_json, diagnose_runs, parse_candidate, plan_tables
+from ..text import diagnosis_lines
 from ..errors import ScoriaInputError
 from ..measurements import load_measurements
 from ..options import seed_list
-from ..outputs import check_file, json_with_keys, text_starting
+from ..outputs import check_file, default_output, json_with_keys, text_starting
 
 #: The first two lines of every plan table (how an earlier plan is told from a user's table).
 PLAN_HEAD = ("# script: ", "# scoria diagnose --plan")
@@ -34,7 +35,7 @@ def register(sub):
     p.add_argument("--runs", nargs="*", default=[], metavar="RUN_DIR", help="the plan's runs (collect)")
     p.add_argument("--runs-from", action="append", default=[], metavar="DIR",
                    help="collect every run folder (with meta.yaml) below DIR")
-    p.add_argument("--out", default="diagnosis.json",
+    p.add_argument("--out", default=default_output("diagnose"),
                    help="diagnosis JSON (default ./diagnosis.json); an existing file is replaced only if it "
                         "is an earlier diagnosis")
     p.set_defaults(func=run)
@@ -88,7 +89,7 @@ def run(args):
     plan = load_all(dirs)
     wanted = {n for n, _, _ in cands}
     result = diagnose_runs(obs, baseline, plan, candidates=wanted if args.candidate else None)
-    for line in report_lines(result):
+    for line in diagnosis_lines(result):
         print(line)
     if result["ignored"]:
         print(f"note: {len(result['ignored'])} run(s) ignored (not one effect away from the baseline, "

@@ -5,7 +5,8 @@ figure is replaced only when it is a figure scoria saved (:func:`scoria.outputs.
 """
 import os
 
-from ..history import history_figure, load_history, summary_lines
+from ..history import history_figure, load_history
+from ..text import history_summary
 from ..outputs import check_file, matplotlib_figure
 
 FIGURE_TYPES = (".png", ".svg", ".pdf")
@@ -25,7 +26,7 @@ def run(args):
         raise ScoriaInputError(f"--figure {fig}: give a .png, .svg or .pdf file name")
     check_file(fig, [args.history_file], option="--figure", owned=matplotlib_figure, what="figure")
     records = load_history(args.history_file)
-    for line in summary_lines(records):
+    for line in history_summary(records):
         print(line)
     history_figure(records, fig, title=f"model error history: {os.path.basename(args.history_file)}")
     print(f"figure: {fig}")

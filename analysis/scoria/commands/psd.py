@@ -40,10 +40,10 @@ def register(sub):
 def run(args):
     from ..atomic import write_json
     from ..psd import analyze_psd
-    from ..outputs import check_folder, staged_folder
+    from ..outputs import check_folder, default_output, staged_folder
     from ._shared import jsonable, load_packing_and_cmc
 
-    out_dir = args.out or os.path.join(args.run_dir, "psd")
+    out_dir = args.out or default_output("psd", args.run_dir)
     check_folder(out_dir, "psd", inputs=[args.run_dir])            # before any work
     packing, cmc = load_packing_and_cmc(args)
     with staged_folder(out_dir, "psd", inputs=[args.run_dir]) as tmp:

@@ -5,6 +5,7 @@ import os
 import sys
 
 from ..errors import ScoriaInputError
+from ..text import report_table
 
 
 def register(sub):
@@ -47,31 +48,6 @@ def load_analysis(path):
     return res
 
 
-def _fmt(v, ci=None, digits=4):
-    if v is None:
-        return "n/a"
-    s = f"{v:.{digits}g}"
-    return s + (f" [{ci[0]:.{digits}g}, {ci[1]:.{digits}g}]" if ci else "")
-
-
-def table(results):
-    rows = [("run", lambda r: r["name"]), ("sample", lambda r: str(r.get("sample") or "-")),
-            ("porosity n (95 % CI)", lambda r: _fmt(r["porosity"], r.get("porosity_ci95"))),
-            ("porosity exact", lambda r: _fmt(r.get("porosity_exact"))),
-            ("S3 (1/m)", lambda r: _fmt(r.get("S3"))),
-            ("sigma_n eq. 3", lambda r: _fmt(r.get("sigma_n_formula"), digits=3)),
-            ("N_c cmc (+- s.e.)", lambda r: _fmt(r.get("coordination_number"), digits=4)
-             + (f" +- {r['coordination_number_sigma']:.2g}" if r.get("coordination_number_sigma") else "")),
-            ("N_c no rattlers", lambda r: _fmt(r.get("coordination_number_no_rattlers"))),
-            ("fabric anisotropy (95 % CI)", lambda r: _fmt(r.get("fabric_anisotropy"),
-                                                         r.get("fabric_anisotropy_ci95"), 3)),
-            ("grains/area expected (1/m^2)", lambda r: _fmt(r["homogeneity"].get("expected_grains_per_area"), digits=3)),
-            ("bottom/top ratio (95 % CI)", lambda r: _fmt(r["homogeneity"].get("bottom_top_ratio"),
-                                                        r["homogeneity"].get("bottom_top_ratio_ci95"), 3))]
-    width = max(len(n) for n, _ in rows)
-    return "\n".join(f"{name:<{width}}  " + "  |  ".join(get(r) for r in results) for name, get in rows)
-
-
 def run(args):
     from ..figures import draw_all
     from ..outputs import check_folder, staged_folder
@@ -79,6 +55,6 @@ def run(args):
     results = [load_analysis(p) for p in args.analysis_dirs]
     with staged_folder(args.out, "report", inputs=args.analysis_dirs) as tmp:
         paths = draw_all(results, tmp)
-    print(table(results))
+    print(report_table(results))
     print(f"wrote {len(paths)} figures to {args.out}", file=sys.stderr)
     return 0

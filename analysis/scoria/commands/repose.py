@@ -12,6 +12,7 @@ import os
 
 from ..atomic import write_json
 from ..options import bounded_whole
+from ..text import repose_table
 
 #: Most azimuthal sectors: more than one per degree leaves the cells empty.
 MAX_SECTORS = 360
@@ -28,38 +29,11 @@ def register(sub):
     p.set_defaults(func=run)
 
 
-def format_table(res):
-    """Human-readable table of a :func:`scoria.repose.angle_of_repose` result."""
-    m, ci = res["angle_of_repose_methods"], res["angle_of_repose_methods_ci95"]
-    lines = [f"angle of repose of {res.get('name', '?')} (sample {res.get('sample')}, "
-             f"{res['n_grains']} grains, {res['n_surface_points']} surface points in the fit)"]
-    lines.append(f"  {'method':<18}{'angle (deg)':>12}   95 % interval (deg)")
-    for key, label in (("cone_fit", "cone fit (a)"), ("height_diameter", "atan(2H/D) (b)"),
-                       ("sector_mean", "sector mean")):
-        v, c = m.get(key), ci.get(key)
-        iv = f"[{c[0]:.1f}, {c[1]:.1f}]" if c else "-"
-        lines.append(f"  {label:<18}{'-' if v is None else format(v, '.1f'):>12}   {iv}")
-    lines.append(f"  reported: {res['angle_of_repose_deg']:.1f} deg, 95 % CI "
-                 f"[{res['angle_of_repose_ci95'][0]:.1f}, {res['angle_of_repose_ci95'][1]:.1f}] deg "
-                 f"(fit +- {res['cone_fit']['ci95_half_width_fit']:.2f}, sectors +- "
-                 f"{res['cone_fit']['ci95_half_width_sectors']:.2f}, in quadrature)")
-    lines.append(f"  heap height H = {1e3 * res['heap_height']:.1f} +- {0.5e3 * res['ring_width']:.1f} mm, "
-                 f"base diameter D = {1e3 * res['heap_base_diameter']:.1f} +- {1e3 * res['ring_width']:.1f} mm "
-                 f"(D at {1e3 * res['reference_height']:.1f} mm above the floor)")
-    secs = [s for s in res["sectors"] if s["angle_deg"] is not None]
-    if secs:
-        lines.append("  per sector (azimuth deg: angle deg): " + ", ".join(
-            f"{s['azimuth_deg'][0]:.0f}..{s['azimuth_deg'][1]:.0f}: {s['angle_deg']:.1f}" for s in secs))
-        if res.get("sector_scatter_sd_deg") is not None:
-            lines.append(f"  sector scatter sd = {res['sector_scatter_sd_deg']:.2f} deg")
-    return "\n".join(lines)
-
-
 def run(args):
     from ..io import read_meta
-    from ..outputs import check_folder, staged_folder
+    from ..outputs import check_folder, default_output, staged_folder
     from ..repose import check_heap, measure_run
-    out = args.out or os.path.join(args.run_dir, "repose")
+    out = args.out or default_output("repose", args.run_dir)
     check_folder(out, "repose", inputs=[args.run_dir])                 # before any work
     meta_path = os.path.join(args.run_dir, "meta.yaml")
     check_heap(read_meta(meta_path), meta_path)
@@ -72,6 +46,6 @@ def run(args):
         plot_heap(centres, radii, res, os.path.join(tmp, "heap.png"),
                   title=f"{res['name']}: sample {res.get('sample')}, {res['n_grains']} grains, angle of "
                         f"repose {res['angle_of_repose_deg']:.1f} deg; side view")
-    print(format_table(res))
+    print(repose_table(res))
     print(f"wrote {os.path.join(out, 'analysis.json')} and heap.png")
     return 0
