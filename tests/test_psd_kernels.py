@@ -25,7 +25,7 @@ needs_numba = pytest.mark.skipif(not psd_kernels.AVAILABLE, reason="numba not in
 TOL_DMIN = 1e-9
 
 
-def both_paths(c, r, x, skip_through=None):
+def both_paths(c, r, x, skip_through=True):
     """P(x) of the numpy and the numba path (each with its own build), and Dmin."""
     P = []
     for fast in (False, True):

@@ -347,7 +347,7 @@ def test_skipping_the_ball_through_x_changes_nothing(seed):
     neighbours prove it cannot beat the best ball found) gives the same P as the full
     search on a ratio-22 packing, and does skip (else this test would test nothing). With
     the bound weakened by 3 % (level x 0.97) 114 of the 1,500 points change, by up to
-    0.28 Dmin (159 with the seeds build)."""
+    0.28 Dmin."""
     c, r = power_law_rsa(1500, 75.0, 0.425, 9.5, seed)
     op = Opening(c, r, skip_through=True)
     lo, hi = c.min(axis=0) + 0.25 * np.ptp(c, axis=0), c.max(axis=0) - 0.25 * np.ptp(c, axis=0)
@@ -360,47 +360,18 @@ def test_skipping_the_ball_through_x_changes_nothing(seed):
     assert diff.max() <= 1e-9, (np.sum(diff > 1e-9), diff.max())
 
 
-def test_explored_vertices_are_local_maxima_and_help():
-    """Every vertex the exploration adds is a local maximum of rho (empty by brute force over
-    all spheres, centre in the hull of its 4 contact directions, checked by perturbing it),
-    and on a ratio-22 packing some points' P grows with them (without the per-point
-    refinement, which finds some of them again from each point)."""
-    from scoria.psd_opening import _radius_limit, neighbour_vertices
-    c, r = power_law_rsa(1500, 75.0, 0.425, 9.5, 6)
-    base = Opening(c, r, vertex_method="seeds", explore=False, refine=False)
-    nc, nr = neighbour_vertices(base.solid, base.vertex_centres, base.vertex_radii,
-                                _radius_limit(base.solid))
-    assert len(nr) > 0
-    gap = np.linalg.norm(nc[:, None] - c[None], axis=2) - r[None]
-    assert np.all(gap.min(axis=1) >= nr * (1 - 1e-9))                       # empty
-    assert np.all(np.sort(gap, axis=1)[:, 3] <= nr * (1 + 1e-9))            # tangent to 4
-    rng = np.random.default_rng(0)
-    for _ in range(50):                                                     # local maximum
-        step = rng.normal(size=nc.shape)
-        step *= (1e-4 * nr / np.linalg.norm(step, axis=1))[:, None]
-        moved = (np.linalg.norm(nc[:, None] + step[:, None] - c[None], axis=2) - r[None]).min(axis=1)
-        assert np.all(moved <= nr * (1 + 1e-12))
-    op = Opening(c, r, vertex_method="seeds", refine=False)
-    lo, hi = c.min(axis=0) + 0.25 * np.ptp(c, axis=0), c.max(axis=0) - 0.25 * np.ptp(c, axis=0)
-    x = random_void_points(op, lo, hi, 1500, seed=6)
-    gain = (op.diameters(x)[0] - base.diameters(x)[0]) / (2 * r.min())
-    assert gain.min() >= -1e-9 and gain.max() > 1e-9, (gain.min(), gain.max())
-
-
-def test_apollonius_enumeration_finds_every_vertex_the_seeds_find():
-    """The enumeration of the Apollonius vertices (default build) returns empty local maxima
-    of rho (brute force over all spheres: empty, tangent to >= 4, no uphill step), and its P
-    without any per-point refinement is never below the tetrahedron seeds + walks +
-    exploration + refinement (the previous build), and above it somewhere on a ratio-22
-    packing (the seeds miss vertices); on the simple cubic lattice it finds the 4^3 cube
-    centres of a 5^3 lattice, all of radius sqrt(3) - 1."""
+def test_apollonius_enumeration_returns_empty_local_maxima():
+    """The enumeration of the Apollonius vertices returns empty local maxima of rho (brute
+    force over all spheres of a ratio-22 packing: empty, tangent to >= 4, no uphill step);
+    on the simple cubic lattice it finds the 4^3 cube centres of a 5^3 lattice, all of
+    radius sqrt(3) - 1."""
     from scoria.psd_opening import apollonius_vertices
     c, r = simple_cubic(5, 1.0)
     C, R, mx = apollonius_vertices(SolidDistance(c, r))
     assert mx.sum() == 64 and np.allclose(R[mx], np.sqrt(3) - 1)
     c, r = power_law_rsa(1500, 75.0, 0.425, 9.5, 5)
     op = Opening(c, r)
-    assert not op.refine and op.skip_through
+    assert op.skip_through
     vc, vr = op.vertex_centres, op.vertex_radii
     gap = np.linalg.norm(vc[:, None] - c[None], axis=2) - r[None]
     assert np.all(gap.min(axis=1) >= vr * (1 - 1e-9))
@@ -411,8 +382,3 @@ def test_apollonius_enumeration_finds_every_vertex_the_seeds_find():
         step *= (1e-4 * vr / np.linalg.norm(step, axis=1))[:, None]
         moved = (np.linalg.norm(vc[:, None] + step[:, None] - c[None], axis=2) - r[None]).min(axis=1)
         assert np.all(moved <= vr * (1 + 1e-12))
-    seeds = Opening(c, r, vertex_method="seeds")
-    lo, hi = c.min(axis=0) + 0.25 * np.ptp(c, axis=0), c.max(axis=0) - 0.25 * np.ptp(c, axis=0)
-    x = random_void_points(op, lo, hi, 2000, seed=5)
-    gain = (op.diameters(x)[0] - seeds.diameters(x)[0]) / (2 * r.min())
-    assert gain.min() >= -1e-9 and gain.max() > 1e-9, (gain.min(), gain.max())

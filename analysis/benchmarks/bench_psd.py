@@ -22,7 +22,7 @@ with a k-d tree and against the rest of its batch). Then:
 Progress lines with ETA on stderr; the JSON result is written only at the end (atomically):
 Ctrl-C leaves no partial output. Run:
     .venv/bin/python analysis/benchmarks/bench_psd.py [--points N] [--spheres N] [--workers W]
-        [--vertex-method apollonius|seeds] [--compare-skip N] [--no-numba] [--compare-numba N]
+        [--compare-skip N] [--no-numba] [--compare-numba N]
         [--no-voxel] [--json OUT.json]
 With numba installed (pip install .[fast]) the compiled kernels run (``numba`` in the JSON);
 ``--no-numba`` runs the numpy path, ``--compare-numba N`` times both on N points.
@@ -189,8 +189,6 @@ def main(argv=None):
     ap.add_argument("--single-points", type=float, default=1e5,
                     help="points for the single-core rate when --workers > 1")
     ap.add_argument("--no-voxel", action="store_true")
-    ap.add_argument("--vertex-method", default="apollonius", choices=["apollonius", "seeds"],
-                    help="Opening's vertex build (seeds = the previous tetrahedron seeds + walks)")
     ap.add_argument("--compare-skip", type=float, default=0,
                     help="on this many points, time the path with and without the skip, alternated")
     ap.add_argument("--no-numba", action="store_true",
@@ -213,8 +211,7 @@ def main(argv=None):
     regular_simplices(SolidDistance(C, R))
     out["triangulation_s"] = time.monotonic() - t
     t = time.monotonic()
-    op = Opening(C, R, progress_stream=sys.stderr, workers=a.workers, vertex_method=a.vertex_method,
-                 numba=False if a.no_numba else None)
+    op = Opening(C, R, progress_stream=sys.stderr, workers=a.workers, numba=False if a.no_numba else None)
     out["build_s"] = time.monotonic() - t
     out["numba"] = op.fast
     if op.fast:
@@ -222,10 +219,7 @@ def main(argv=None):
         out["numba_version"] = numba.__version__
     out["n_vertex_balls"] = len(op.vertex_radii)
     out["build_info"] = op.build_info
-    info = op.build_info
-    how = (f"{info['n_apollonius']} Apollonius vertices enumerated" if "n_apollonius" in info else
-           f"seeds {info['seeds_s']:.1f} s, exploration {info['explore_s']:.1f} s for "
-           f"{info['n_explored']} of them")
+    how = f"{op.build_info['n_apollonius']} Apollonius vertices enumerated"
     print(f"opening structure ({'numba' if op.fast else 'numpy'} path): {len(op.vertex_radii)} "
           f"vertex balls in {out['build_s']:.1f} s "
           f"(of which the regular triangulation ~{out['triangulation_s']:.1f} s; {how})",

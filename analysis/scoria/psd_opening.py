@@ -26,11 +26,11 @@ A. x lies strictly inside it: then c is a local maximum of rho, i.e. a vertex of
    centres is kept (no local maximum is bigger: it lies in the hull of its 4 centres).
    For polydisperse packings the Apollonius diagram is dual to neither triangulation, so
    the tetrahedra alone miss vertices: on the 90k benchmark packing the enumeration finds
-   497,863 vertices, 165,269 local maxima, in 11 rounds. (The previous build,
-   ``vertex_method="seeds"``: one seed per tetrahedron climbed by ascent steps and a walk
-   along the Apollonius edges, then :func:`neighbour_vertices`; it missed local maxima
-   that a per-point refinement, tangent balls of 4 of the 6 spheres nearest to x and to
-   the ball through x, partly recovered: that refinement is off with the enumeration.)
+   497,863 vertices, 165,269 local maxima, in 11 rounds. The earlier seeds build
+   (``Opening(vertex_method="seeds")``: tetrahedron seeds climbed to local maxima,
+   exploration from known vertices and a per-point refinement) was removed; main at commit
+   ea91933 still has it (against it, on 5x10^4 benchmark points, the enumeration's P was
+   higher at 24 points, by up to 0.52 Dmin, and lower at 1, by 0.025 Dmin).
    ``P_A(x)`` = largest vertex ball containing x (k-d trees per radius class; classes
    with no ball reaching the points' bounding box are skipped).
 
@@ -60,7 +60,7 @@ best ball found without B (rho(x), A), proves ``min H >= 1/(2 r)`` where the cap
 sphere (H over a subset is lower), so no ball through x beats r and B is not searched
 (:func:`caps_cover`; candidates within 1e-9 of the level count as uncovered, so rounding can
 only cancel a skip). Skipped: ~40 % of the benchmark's points, 33 % of Finney's; the result
-is the same as without skipping (on by default with the enumeration).
+is the same as without skipping (on by default).
 
 ``P(x) = 2 max(rho(x), P_A/2, P_B/2)``. The neighbours used in B are the 16 spheres
 nearest to x by surface; every ball found in B is re-verified with the exact rho of the
@@ -73,8 +73,8 @@ whenever a ball found with some neighbour set certified void (not for the rare b
 ones) within ``N_CERT_ROUNDS`` re-polishes (the minimum of H over a subset of the spheres is <= the
 true one, and the certified ball attains it); P_A relies on the enumeration reaching every
 vertex (a vertex whose neighbours' 4th sphere is not among the 12
-nearest would stop it; measured on 5x10^4 benchmark points: 24 points higher than the seeds +
-exploration + refinement build, by up to 0.52 Dmin, 1 lower by 0.025 Dmin).
+nearest would stop it: with the 16 nearest the benchmark packing has 6 more local maxima,
+3.6e-5 of them).
 Compiled path: with numba installed (extra ``fast``) the search for the ball through x,
 its certificate, the skip test, the enumeration's swap step, rho near the packing, the
 vertex-ball containment and the point loop's k nearest spheres run in
@@ -110,7 +110,6 @@ CERT_TOL = 1e-9
 N_NEIGHBOURS = 16
 N_NEIGHBOURS_RETRY = (32, 96)
 N_NEAREST = 3
-N_VERTEX_ASCENT = 4
 N_POOL = 6
 N_COARSE_BEST = 6
 N_POLISH_ROUNDS = 3
@@ -125,15 +124,8 @@ N_PREFILTER = 4
 #: relative slack of the skip test (:func:`caps_cover`): near-ties are searched, not skipped
 SKIP_SLACK = 1e-9
 CHUNK = 4096
-#: the 15 ways to pick 4 of 6 spheres
-_QUADS6 = np.array(list(itertools.combinations(range(6), 4)))
-VERTEX_CHUNK = 100000
-#: balls per vectorised ascent / walk step (bounds the temporary arrays, ~4 kB per ball)
-STEP_CHUNK = 20000
 #: classes with at most this many balls near the query points are checked by brute force
 BRUTE_BALLS = 32
-#: rounds of the exploration from known vertices to neighbouring ones (see neighbour_vertices)
-N_EXPLORE_ROUNDS = 20
 
 
 def fibonacci_directions(n):
@@ -276,7 +268,7 @@ def regular_simplices(solid):
 
     Its empty tangent balls are Apollonius vertices far more often than those of the plain
     Delaunay triangulation of the centres when the radii differ (measured on the benchmark
-    packing: 1.7x as many, and fewer seeds to walk uphill)."""
+    packing: 1.7x as many)."""
     c = solid.centres - solid.centres.mean(axis=0)
     w = np.einsum("ij,ij->i", c, c) - solid.radii ** 2
     # One extra point high above (qhull's Qz for Delaunay): keeps the hull full-dimensional
@@ -289,41 +281,6 @@ def regular_simplices(solid):
         return Delaunay(solid.centres).simplices
     S = hull.simplices[hull.equations[:, 3] < 0]
     return S[np.all(S < len(c), axis=1)]
-
-
-def vertex_balls(solid, simplices=None, progress_stream=None):
-    """Local maxima of rho (Apollonius vertices): centres (m, 3), exact radii (m,), one seed
-    per tetrahedron of ``simplices`` (m, 4) sphere ids (default :func:`regular_simplices`)."""
-    S = regular_simplices(solid) if simplices is None else np.asarray(simplices)
-    cen, r = tangent_balls(solid.centres[S], solid.radii[S])
-    # Every local maximum of rho lies in the convex hull of its 4 sphere centres, hence in
-    # their bounding box, so its radius is below the box diagonal: bigger balls (the flat
-    # tetrahedra of the hull, the walks heading out of the packing) can never become
-    # vertices, and their exact rho far outside the packing is the costliest query there is.
-    r_limit = _radius_limit(solid)
-    bad = ~np.isfinite(r) | (r > r_limit)
-    # Seeds: the tetrahedron's tangent ball, or its centroid when there is none.
-    cen[bad] = solid.centres[S[bad]].mean(axis=1)
-    rho = solid.rho(cen)
-    # Already a vertex (empty tangent ball whose centre lies in the hull of its contact
-    # directions): nothing to do. Only the others are walked uphill (most of the cost).
-    empty = ~bad & (rho >= r * (1 - 1e-9))
-    done = empty & _is_local_max(solid, cen, S)
-    todo = np.nonzero(~done)[0]
-    prog = Progress(len(todo), "psd: vertex balls", unit="seeds", stream=progress_stream)
-    for s0 in range(0, len(todo), VERTEX_CHUNK):
-        ii = todo[s0:s0 + VERTEX_CHUNK]
-        # An empty tangent ball is a point of the Apollonius diagram: walk it directly;
-        # other seeds first jump to the best tangent ball of their nearest spheres.
-        walk = empty[ii]
-        if walk.any():
-            cen[ii[walk]], rho[ii[walk]] = _vertex_walk(solid, cen[ii[walk]], rho[ii[walk]], r_limit)
-        if (~walk).any():
-            cen[ii[~walk]], rho[ii[~walk]] = ascend(solid, cen[ii[~walk]], rho[ii[~walk]], r_limit)
-        prog.update(len(ii))
-    if progress_stream is not None:
-        prog.done()
-    return cen, rho
 
 
 #: the 4 triples of a quadruple
@@ -381,8 +338,7 @@ def apollonius_vertices(solid, simplices=None, max_rounds=200, progress_stream=N
     N_SWAP nearest other spheres gives both tangent balls; the exactly empty ones not seen
     yet are the next front. The diagram's vertex graph is connected, so this ends with all
     of them whose neighbours' 4th sphere is among the N_SWAP nearest (measured on the 90k
-    benchmark packing: 11 rounds, 497,846 vertices; no point's P grows with the per-point
-    refinement on top, which found more than the tetrahedron seeds + walks on 45 of 10^5).
+    benchmark packing: 11 rounds, 497,846 vertices).
     A vertex is a local maximum iff the origin is in the hull of its contact directions
     (by Caratheodory, of some 4 of them: all 4-subsets of up to 8 contacts are tried for
     balls touching more than 4 spheres, as in lattices).
@@ -464,79 +420,6 @@ def _local_max_any(solid, C, R, Q):
     return mx
 
 
-def _unique_centres(cen, scale):
-    """Indices of the first ball of each group of equal centres (to ``scale`` m), sorted."""
-    q = np.round(cen / scale).astype(np.int64)
-    _, first = np.unique(q, axis=0, return_index=True)
-    return np.sort(first)
-
-
-def _explore_step(solid, c, r_limit, scale):
-    """Empty local maxima among both tangent balls of every 4 of the 6 spheres nearest to
-    each centre c (m, 3): centres (k, 3), exact radii (k,) (see :func:`neighbour_vertices`)."""
-    nb = solid.nearest(c, 12)
-    quad = nb[:, :6][:, _QUADS6]                                 # (g, 15, 4)
-    c1, r1, c2, r2 = tangent_balls(solid.centres[quad].reshape(-1, 4, 3),
-                                   solid.radii[quad].reshape(-1, 4), both=True)
-    cc = np.concatenate([c1, c2])
-    rr = np.concatenate([r1, r2])
-    qq = np.concatenate([quad.reshape(-1, 4)] * 2)
-    nbq = np.concatenate([np.repeat(nb, 15, axis=0)] * 2)
-    ok = np.isfinite(rr) & (rr <= r_limit)
-    cc, rr, qq, nbq = cc[ok], rr[ok], qq[ok], nbq[ok]
-    # empty over the 12 nearest first (cheap), local maximum, then exactly empty
-    diff = cc[:, None, :] - solid.centres[nbq]
-    dd = np.sqrt(np.einsum("mkd,mkd->mk", diff, diff)) - solid.radii[nbq]
-    ok = (dd.min(axis=1) >= rr * (1 - 1e-9)) & _is_local_max(solid, cc, qq)
-    cc, rr = cc[ok], rr[ok]
-    first = _unique_centres(cc, scale)
-    cc, rr = cc[first], rr[first]
-    exact = solid.rho(cc)
-    ok = exact >= rr * (1 - 1e-9)
-    return cc[ok], exact[ok]
-
-
-def neighbour_vertices(solid, cen, rad, r_limit=np.inf, rounds=N_EXPLORE_ROUNDS):
-    """Local maxima of rho next to known ones: the exploration step of the vertex build.
-
-    For polydisperse packings some Apollonius vertices (local maxima of rho) are the tangent
-    ball of no tetrahedron of either triangulation and no seed climbs to them; they sit next
-    to known vertices in the big pores (measured on the benchmark packing: the 4 spheres of
-    most missed vertices are among the 6 nearest to a known vertex's centre). So, from each
-    known vertex (centres (m, 3), radii (m,) m), both tangent balls of every 4 of its 6
-    nearest spheres are tried; an empty one (exact rho) whose centre lies in the hull of its
-    contact directions is a local maximum. New ones are explored in turn, until none is new
-    (at most ``rounds``; the benchmark packing closes after 8 rounds: +26,847 vertices to
-    175,469, of which 24,798 in the first round).
-    Returns the new centres (k, 3) and exact radii (k,) only.
-    """
-    scale = 1e-7 * solid.radii.min()
-    known_c, known_r = [cen], [rad]
-    front = cen
-    new_c, new_r = [], []
-    for _ in range(rounds):
-        if not len(front):
-            break
-        parts = _map_chunks(lambda sl: _explore_step(solid, front[sl], r_limit, scale),
-                            len(front), STEP_CHUNK, solid)
-        found_c = [p[0] for p in parts]
-        found_r = [p[1] for p in parts]
-        fc, fr = np.concatenate(found_c), np.concatenate(found_r)
-        # keep only centres not known yet
-        allc = np.concatenate(known_c + [fc])
-        first = _unique_centres(allc, scale)
-        n_known = len(allc) - len(fc)
-        fresh = first[first >= n_known] - n_known
-        front = fc[fresh]
-        known_c.append(front)
-        known_r.append(fr[fresh])
-        new_c.append(front)
-        new_r.append(fr[fresh])
-    if not new_c:
-        return np.zeros((0, 3)), np.zeros(0)
-    return np.concatenate(new_c), np.concatenate(new_r)
-
-
 def _radius_limit(solid):
     """Upper bound (m) of the radius of any local maximum of rho: the diagonal of the
     bounding box of the sphere centres."""
@@ -578,17 +461,6 @@ def _is_local_max(solid, cen, Q):
     return ok & np.all(lam >= -1e-9, axis=1)
 
 
-def _same_centre(cen, scale):
-    """Groups of equal centres (to ``scale`` m): representatives (g,) and the group (m,) of
-    each row. Many seeds climb to the same vertex, so every step runs on one per group."""
-    fin = np.all(np.isfinite(cen), axis=1)
-    key = np.zeros((len(cen), 3), np.int64)
-    key[fin] = np.round(cen[fin] / scale).astype(np.int64)
-    key = np.concatenate([key, np.where(fin, -1, np.arange(len(cen)))[:, None]], axis=1)
-    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    return first, inv.reshape(-1)
-
-
 def _map_chunks(fn, n, chunk, solid):
     """``[fn(slice) for each chunk of range(n)]``, in order; on ``solid.workers`` threads
     (numpy and scipy release the GIL in their loops), each chunk's k-d queries then on one."""
@@ -602,119 +474,6 @@ def _map_chunks(fn, n, chunk, solid):
             return list(pool.map(fn, slices))
     finally:
         solid.workers = workers
-
-
-def _grouped_steps(step, solid, cen, rho, active, r_limit, *args):
-    """Apply ``step`` (a deterministic function of the centre) once per group of equal
-    centres among ``active``, in chunks of STEP_CHUNK; move the balls that went uphill.
-    Returns the indices of the moved balls."""
-    first, group = _same_centre(cen[active], 1e-9 * solid.radii.min())
-    rep = active[first]
-    parts = _map_chunks(lambda sl: step(solid, cen[rep[sl]], rho[rep[sl]], r_limit, *args),
-                        len(rep), STEP_CHUNK, solid)
-    new_c = np.concatenate([p[0] for p in parts]) if parts else np.zeros((0, 3))
-    new_r = np.concatenate([p[1] for p in parts]) if parts else np.zeros(0)
-    up = ((new_r > rho[rep] * (1 + 1e-12)) & (new_r <= r_limit))[group]
-    moved = active[up]
-    cen[moved], rho[moved] = new_c[group[up]], new_r[group[up]]
-    return moved
-
-
-def _ascent_step(solid, c, rho_c, r_limit):
-    """Best ball tangent to 4 of the 6 spheres nearest to each centre (by rho over the 12
-    nearest, then exactly): centres (m, 3), exact radii (m,) (-inf where none)."""
-    nb = solid.nearest(c, 12)
-    six = nb[:, :6]
-    Cq = solid.centres[six[:, _QUADS6]]                         # (g, 15, 4, 3)
-    Rq = solid.radii[six[:, _QUADS6]]
-    c2, r2 = tangent_balls(Cq.reshape(-1, 4, 3), Rq.reshape(-1, 4))
-    c2 = c2.reshape(len(c), -1, 3)
-    diff = c2[:, :, None, :] - solid.centres[nb][:, None]
-    dd = np.sqrt(np.einsum("gqkd,gqkd->gqk", diff, diff)) - solid.radii[nb][:, None]
-    approx = np.where(np.all(np.isfinite(c2), axis=2), dd.min(axis=2), -np.inf)
-    k = approx.argmax(axis=1)
-    cb = c2[np.arange(len(c)), k]
-    okc = np.isfinite(approx[np.arange(len(c)), k]) & _may_be_below(solid, cb, r_limit)
-    rho2 = np.full(len(c), -np.inf)
-    rho2[okc] = solid.rho(cb[okc])
-    return cb, rho2
-
-
-def ascend(solid, cen, rho, r_limit=np.inf):
-    """Move balls (centres (m, 3), exact radii rho (m,)) uphill in rho to local maxima
-    (steps to radii above ``r_limit`` (m), which no local maximum has, are not taken)."""
-    cen = cen.copy()
-    rho = rho.copy()
-    # Ascent: from the current centre, every 4 of its 6 nearest spheres gives a tangent
-    # ball; the best one (by rho over the 12 nearest, then exactly) replaces the current.
-    # Only balls that moved in the previous step are stepped again.
-    active = np.arange(len(cen))
-    for _ in range(N_VERTEX_ASCENT):
-        if not active.size:
-            break
-        active = _grouped_steps(_ascent_step, solid, cen, rho, active, r_limit)
-    return _vertex_walk(solid, cen, rho, r_limit)
-
-
-def _walk_step(solid, c, rho_c, r_limit, n_cand):
-    """One step of :func:`_vertex_walk` per centre: new centres (m, 3) and exact radii (m,)
-    (-inf where the ball is at a local maximum or cannot move)."""
-    new_c = np.full((len(c), 3), np.nan)
-    new_r = np.full(len(c), -np.inf)
-    nb = solid.nearest(c, n_cand)
-    Q = nb[:, :4]
-    lam, okm = _hull_weights(_unit_directions(solid, c, Q))
-    at_max = okm & np.all(lam >= -1e-9, axis=1)
-    move = np.nonzero(okm & ~at_max)[0]
-    if not move.size:
-        return new_c, new_r
-    l = np.nanargmin(lam[move], axis=1)
-    keep_mask = np.ones((len(move), 4), bool)
-    keep_mask[np.arange(len(move)), l] = False
-    three = Q[move][keep_mask].reshape(-1, 3)
-    released = Q[move, l]
-    cand = nb[move, 4:]                                       # (k, n_cand - 4)
-    kq = cand.shape[1]
-    quad = np.concatenate([np.repeat(three[:, None], kq, axis=1), cand[..., None]], axis=2)
-    c1, r1, c2, r2 = tangent_balls(solid.centres[quad].reshape(-1, 4, 3),
-                                   solid.radii[quad].reshape(-1, 4), both=True)
-    cc = np.stack([c1, c2], axis=1).reshape(len(move), kq * 2, 3)
-    rr = np.stack([r1, r2], axis=1).reshape(len(move), kq * 2)
-    r0 = rho_c[move][:, None]
-    away = np.einsum("kmd,kd->km", cc - c[move][:, None],
-                     solid.centres[released] - c[move]) < 0
-    good = np.isfinite(rr) & (rr > r0 * (1 + 1e-9)) & away
-    rr_g = np.where(good, rr, np.inf)
-    j = rr_g.argmin(axis=1)
-    rbest = rr_g[np.arange(len(move)), j]
-    idx = np.nonzero(np.isfinite(rbest))[0]
-    cnew = cc[idx, j[idx]]
-    near = _may_be_below(solid, cnew, r_limit)
-    exact = np.full(len(idx), -np.inf)
-    exact[near] = solid.rho(cnew[near])
-    new_c[move[idx]], new_r[move[idx]] = cnew, exact
-    return new_c, new_r
-
-
-def _vertex_walk(solid, cen, rho, r_limit=np.inf, max_steps=30, n_cand=16):
-    """Walk every ball to a local maximum of rho along the Apollonius diagram.
-
-    A ball tangent to 4 spheres is a local maximum iff its centre lies in the convex hull
-    of its contact directions n_i (sum lambda_i n_i = 0 with lambda >= 0). Otherwise the
-    sphere with the most negative lambda is released and the ball grows along the edge of
-    the 3 others until a new sphere touches it: the smallest tangent radius above the
-    current one among the ``n_cand`` nearest spheres, on the side away from the released one.
-    A step to a radius above ``r_limit`` (m) is not taken: no maximum lies beyond it. Walks
-    that meet at the same centre are stepped once.
-    """
-    cen = cen.copy()
-    rho = rho.copy()
-    active = np.nonzero(np.isfinite(rho) & (rho > 0))[0]
-    for _ in range(max_steps):
-        if not active.size:
-            break
-        active = _grouped_steps(_walk_step, solid, cen, rho, active, r_limit, n_cand)
-    return cen, rho
 
 
 @functools.lru_cache(maxsize=None)
@@ -847,8 +606,8 @@ def _void_ball_through(solid, x, nb, cap, fast=False):
     The local search runs first; only the balls it finds void (rho of the centre >= the
     radius) are then made globally optimal over the neighbours (:func:`_certify_global`):
     the others are redone with more neighbours anyway. Returns s (n,) m, u (n, 3), whether
-    (s, u) is void, the largest void ball seen (s (n,), 0 where none, and its u), and the
-    centre (n, 3) of the local search's ball. ``fast``: the compiled kernels.
+    (s, u) is void, and the largest void ball seen (s (n,), 0 where none, and its u).
+    ``fast``: the compiled kernels.
     """
     s, u = _through_point(solid, x, nb, certify=False, fast=fast)
     s = np.minimum(s, cap)
@@ -869,7 +628,7 @@ def _void_ball_through(solid, x, nb, cap, fast=False):
             void[g] = solid.rho(x[g] + s2[:, None] * u2[grew]) >= s2 * (1 - CERT_TOL)
             fb_s[g] = np.where(void[g], s2, fb_s[g])
             fb_u[g] = np.where(void[g][:, None], u2[grew], fb_u[g])
-    return s, u, void, fb_s, fb_u, local_centre
+    return s, u, void, fb_s, fb_u
 
 
 def _polish(a, b, support, u, Hu, T):
@@ -1029,18 +788,9 @@ class Opening:
     centres : (N, 3) m, radii : (N,) m: ALL spheres (those outside the cmc included).
     cap : float, m, optional: radius used for a ball that is unbounded (point outside the
         packing's hull); default the packing's bounding-box diagonal.
-    refine : also try, per point, the balls tangent to 4 of the 6 spheres nearest to x and
-        to its ball through x (recovers vertices a build missed; default: only with
-        ``vertex_method="seeds"``, which needs it).
-    explore : with ``vertex_method="seeds"``: add the local maxima next to the known ones
-        (:func:`neighbour_vertices`).
     skip_through : skip the search for the ball through x where it provably cannot beat
-        the best ball already found (:func:`caps_cover`). Default: on without ``refine``
-        (then the results do not depend on it); with ``refine`` the ball through x also
-        seeds the refinement, so skipping would change P (seeds build, 5x10^4 benchmark
-        points: 1 point lower by 0.21 Dmin, 9 higher, for ~1.05x).
-    vertex_method : "apollonius" (default, :func:`apollonius_vertices`) or "seeds" (the
-        previous build, :func:`vertex_balls`).
+        the best ball already found (:func:`caps_cover`). Default on; the results do not
+        depend on it (the attribute may be changed later, to compare).
     workers : threads (1 = single core): the k-d tree queries of the build use ``workers``
         threads (scipy), :meth:`diameters` runs ``workers`` chunks of points at once
         (numpy and scipy release the GIL in their loops). Results do not depend on it.
@@ -1049,15 +799,10 @@ class Opening:
         Same search, results equal to rounding. The attribute ``fast`` may be changed later.
     """
 
-    def __init__(self, centres, radii, cap=None, refine=None, progress_stream=None, workers=1,
-                 explore=True, skip_through=None, vertex_method="apollonius", numba=None):
-        if vertex_method not in ("apollonius", "seeds"):
-            raise ValueError(f"vertex_method must be 'apollonius' or 'seeds', not {vertex_method!r}")
-        seeds = vertex_method == "seeds"
-        self.vertex_method = vertex_method
+    def __init__(self, centres, radii, cap=None, progress_stream=None, workers=1, skip_through=True,
+                 numba=None):
         fast = psd_kernels.enabled(numba)
-        self.refine = seeds if refine is None else bool(refine)
-        self.skip_through = (not self.refine) if skip_through is None else bool(skip_through)
+        self.skip_through = bool(skip_through)
         #: points whose search for a ball through x was skipped / all points, so far
         self.n_skipped = 0
         self.n_points = 0
@@ -1071,24 +816,9 @@ class Opening:
         self._tri = None
         t0 = time.monotonic()
         #: build timings (s) and counts
-        self.build_info = {"vertex_method": vertex_method}
-        if not seeds:
-            ac, ar, amax = apollonius_vertices(self.solid, progress_stream=progress_stream,
-                                               fast=self.fast)
-            vc, vr = ac[amax], ar[amax]
-            self.build_info.update(enumeration_s=time.monotonic() - t0, n_apollonius=len(ar))
-        else:
-            vc, vr = vertex_balls(self.solid, progress_stream=progress_stream)
-            # Many seeds climb to the same vertex: keep one ball per centre (the containment
-            # queries would otherwise saturate on copies).
-            first = _unique_centres(vc, 1e-7 * self.solid.radii.min())
-            vc, vr = vc[first], vr[first]
-            self.build_info.update(seeds_s=time.monotonic() - t0, explore_s=0.0, n_explored=0)
-            if explore:
-                t0 = time.monotonic()
-                nc, nr = neighbour_vertices(self.solid, vc, vr, _radius_limit(self.solid))
-                vc, vr = np.concatenate([vc, nc]), np.concatenate([vr, nr])
-                self.build_info.update(explore_s=time.monotonic() - t0, n_explored=len(nr))
+        ac, ar, amax = apollonius_vertices(self.solid, progress_stream=progress_stream, fast=self.fast)
+        vc, vr = ac[amax], ar[amax]
+        self.build_info = {"enumeration_s": time.monotonic() - t0, "n_apollonius": len(ar)}
         # the point loop parallelises over chunks instead of inside each query
         self.solid.workers = 1
         if isinstance(self.solid, psd_kernels.GridSolid):
@@ -1178,10 +908,6 @@ class Opening:
         use_a = a_val > r
         r = np.where(use_a, a_val, r)
         cen = np.where(use_a[:, None], self.vertex_centres[np.maximum(a_arg, 0)], cen)
-        if self.refine:
-            # Balls tangent to 4 of the 6 spheres nearest to the point: they catch local
-            # maxima of rho that contain x but are missing from the vertex set.
-            self._refine_from(x, x, r, cen, nb)
         search = np.arange(n)
         if self.skip_through:
             # No ball through x can beat r where the caps of the 16 neighbours cover the
@@ -1191,40 +917,18 @@ class Opening:
             search = np.nonzero(~skip)[0]
             with self._count_lock:
                 self.n_skipped += int(skip.sum())
-            if self.refine and skip.any():
-                # the search's balls also seed the refinement below; in their place, the
-                # balls through x along the 2 best of the 48 coarse directions, and the
-                # vertex ball's centre
-                k = np.nonzero(skip)[0]
-                Hall = a[k][:, None, :] + (b[k] @ _DIRS.T).transpose(0, 2, 1)
-                H = Hall.max(axis=2)
-                for col in np.argsort(H, axis=1)[:, :2].T:
-                    sk = np.minimum(_radius(H[np.arange(len(k)), col]), self.cap)
-                    self._refine_from(x[k] + sk[:, None] * _DIRS[col], x[k], r[k], cen[k], out=k,
-                                      r_all=r, cen_all=cen)
-                self._refine_from(cen[k], x[k], r[k], cen[k], out=k, r_all=r, cen_all=cen)
         if search.size:
-            rs, cs, c_local = self._through(x[search], nb[search])
+            rs, cs = self._through(x[search], nb[search])
             better = rs > r[search]
             r[search[better]] = rs[better]
             cen[search[better]] = cs[better]
-            if self.refine:
-                # from the best ball through x, and from the local search's ball where the
-                # global one moved away
-                moved = np.linalg.norm(c_local - cs, axis=1) > 1e-9 * (1.0 + rs)
-                xs = x[search]
-                self._refine_from(cs, xs, r[search], cen[search], out=search, r_all=r, cen_all=cen)
-                m = np.nonzero(moved)[0]
-                if m.size:
-                    self._refine_from(c_local[m], xs[m], r[search[m]], cen[search[m]], out=search[m],
-                                      r_all=r, cen_all=cen)
         return 2.0 * r, cen
 
     def _through(self, x, nb):
-        """Largest certified void ball through each point x (n, 3): radii (n,) m, centres
-        (n, 3), and the local search's centres (n, 3) (see :func:`_void_ball_through`)."""
+        """Largest certified void ball through each point x (n, 3): radii (n,) m and centres
+        (n, 3) (see :func:`_void_ball_through`)."""
         solid = self.solid
-        s, u, void, fb_s, fb_u, c_local = _void_ball_through(solid, x, nb, self.cap, self.fast)
+        s, u, void, fb_s, fb_u = _void_ball_through(solid, x, nb, self.cap, self.fast)
         still = np.nonzero(~void)[0]
         # A sphere beyond the neighbours cuts the ball: redo with more of them (98.6 % of
         # the benchmark's retries certify with 32, all with 48), then shrink along the ray;
@@ -1232,7 +936,7 @@ class Opening:
         for k in N_NEIGHBOURS_RETRY:
             if not still.size:
                 break
-            s2, u2, ok2, f2, fu2, _ = _void_ball_through(solid, x[still], solid.nearest(x[still], k),
+            s2, u2, ok2, f2, fu2 = _void_ball_through(solid, x[still], solid.nearest(x[still], k),
                                                          self.cap, self.fast)
             s[still], u[still] = s2, u2
             up = f2 > fb_s[still]
@@ -1242,59 +946,7 @@ class Opening:
             s[still] = _bisect_ray(solid, x[still], u[still], s[still])
             back = fb_s[still] > s[still]
             s[still[back]], u[still[back]] = fb_s[still[back]], fb_u[still[back]]
-        return s, x + s[:, None] * u, c_local
-
-    def _refine_from(self, start, x, r, cen, nb=None, out=None, r_all=None, cen_all=None):
-        """Raise the best radii r (n,) and centres cen (n, 3) of points x in place (or rows
-        ``out`` of r_all / cen_all) to the largest exactly void ball tangent to 4 of the 6
-        spheres nearest to ``start`` (n, 3) that contains x (:func:`_tangent_containing`)."""
-        solid = self.solid
-        fin = np.nonzero(np.all(np.isfinite(start), axis=1))[0]
-        vr, vc = _tangent_containing(solid, start[fin], x[fin], r[fin],
-                                     nb=None if nb is None else nb[fin])
-        gain = vr > r[fin]
-        if not gain.any():
-            return
-        exact = solid.rho(vc[gain])
-        okg = (exact >= vr[gain] * (1 - CERT_TOL)) & \
-            (np.linalg.norm(vc[gain] - x[fin][gain], axis=1) <= exact)
-        gi = fin[gain][okg]
-        r[gi] = exact[okg]
-        cen[gi] = vc[gain][okg]
-        if out is not None:
-            r_all[out[gi]] = r[gi]
-            cen_all[out[gi]] = cen[gi]
-
-
-def _tangent_containing(solid, start, x, above, n_near=12, nb=None):
-    """Largest ball tangent to 4 of the 6 spheres nearest to ``start`` that is empty (over
-    the ``n_near`` nearest, ids ``nb`` if given), contains x and has a radius > ``above``
-    (n,) m: radii (n,) (-inf if none) and centres (n, 3)."""
-    n = len(x)
-    if n == 0:
-        return np.zeros(0), np.zeros((0, 3))
-    if nb is None:
-        nb = solid.nearest(start, n_near)
-    nb = nb[:, :n_near]
-    six = nb[:, :6][:, _QUADS6]
-    c1, r1, c2, r2 = tangent_balls(solid.centres[six].reshape(-1, 4, 3),
-                                   solid.radii[six].reshape(-1, 4), both=True)
-    cc = np.stack([c1, c2], axis=1).reshape(n, -1, 3)
-    rr = np.stack([r1, r2], axis=1).reshape(n, -1)
-    # cheap tests first (bigger than the best so far, contains x); emptiness only for those
-    dx = cc - x[:, None]
-    with np.errstate(invalid="ignore"):
-        cand = np.isfinite(rr) & (rr > above[:, None]) & \
-            (np.einsum("nqd,nqd->nq", dx, dx) <= (rr * (1 - CERT_TOL)) ** 2)
-    i, q = np.nonzero(cand)
-    diff = cc[i, q][:, None, :] - solid.centres[nb[i]]
-    dd = (np.sqrt(np.einsum("mkd,mkd->mk", diff, diff)) - solid.radii[nb[i]]).min(axis=1)
-    ok = np.zeros_like(cand)
-    ok[i, q] = dd >= rr[i, q] * (1 - 1e-9)
-    val = np.where(ok, rr, -np.inf)
-    k = val.argmax(axis=1)
-    return val[np.arange(n), k], cc[np.arange(n), k]
-
+        return s, x + s[:, None] * u
 
 def _bisect_ray(solid, x, u, s_hi, iters=60):
     """Largest s with rho(x + s u) >= s (f(s) = rho(x + s u) - s is non-increasing)."""
