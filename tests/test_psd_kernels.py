@@ -1,4 +1,5 @@
-"""The optional numba kernels (scoria.psd_kernels) against the numpy reference path.
+"""The optional numba kernels (the compiled twins in scoria.psd's modules) against the numpy
+reference path.
 
 Both paths run the same search; they may differ only by rounding, so every P(x) must agree
 to 1e-9 Dmin (relative) and the builds must find the same vertices. Skipped without numba
@@ -16,12 +17,12 @@ sys.path.insert(0, os.path.dirname(__file__))
 from packings import FINNEY, fcc, simple_cubic  # noqa: E402
 from test_psd_opening import cap_terms, power_law_rsa, random_void_points, rsa_packing  # noqa: E402
 
-from scoria import psd_kernels  # noqa: E402
-from scoria.psd_opening import (Opening, _uncovered_direction, apollonius_vertices,  # noqa: E402
-                                caps_cover)
-from scoria.psd_solid import SolidDistance  # noqa: E402
+from scoria.psd import BallSet, Opening, SolidDistance, _numba, apollonius_vertices, caps_cover  # noqa: E402
+from scoria.psd._balls import GridBalls  # noqa: E402
+from scoria.psd._solid import GridSolid  # noqa: E402
+from scoria.psd._through import _uncovered_direction, _uncovered_direction_jit  # noqa: E402
 
-needs_numba = pytest.mark.skipif(not psd_kernels.AVAILABLE, reason="numba not installed")
+needs_numba = pytest.mark.skipif(not _numba.AVAILABLE, reason="numba not installed")
 TOL_DMIN = 1e-9
 
 
@@ -146,22 +147,22 @@ def test_cap_kernels_agree():
         level = f * 0.5 / s
         assert np.array_equal(caps_cover(a, b, level), caps_cover(a, b, level, fast=True)), f
         _, H0 = _uncovered_direction(a, b, level)
-        _, H1 = psd_kernels.uncovered_direction(a, b, level, 1e-12)
+        _, H1 = _uncovered_direction_jit(a, b, level, 1e-12)
         found0, found1 = H0 <= level * (1 + 1e-12), H1 <= level * (1 + 1e-12)
         assert np.array_equal(found0, found1), f
 
 
 def test_switch(monkeypatch):
     monkeypatch.setenv("SCORIA_NO_NUMBA", "1")
-    assert psd_kernels.enabled() is False
+    assert _numba.enabled() is False
     assert Opening(*simple_cubic(3, 1.0)).fast is False
     monkeypatch.setenv("SCORIA_NO_NUMBA", "0")
-    assert psd_kernels.enabled() is psd_kernels.AVAILABLE
-    assert psd_kernels.enabled(False) is False
-    monkeypatch.setattr(psd_kernels, "AVAILABLE", False)
-    assert psd_kernels.enabled() is False
+    assert _numba.enabled() is _numba.AVAILABLE
+    assert _numba.enabled(False) is False
+    monkeypatch.setattr(_numba, "AVAILABLE", False)
+    assert _numba.enabled() is False
     with pytest.raises(RuntimeError):
-        psd_kernels.enabled(True)
+        _numba.enabled(True)
 
 
 def test_numpy_fallback_without_numba(tmp_path):
@@ -169,9 +170,8 @@ def test_numpy_fallback_without_numba(tmp_path):
     (tmp_path / "numba.py").write_text("raise ImportError('no numba here')\n")
     analysis = os.path.join(os.path.dirname(__file__), os.pardir, "analysis")
     code = ("import numpy as np\n"
-            "from scoria import psd_kernels\n"
-            "from scoria.psd_opening import Opening\n"
-            "assert not psd_kernels.AVAILABLE\n"
+            "from scoria.psd import Opening, _numba\n"
+            "assert not _numba.AVAILABLE\n"
             "c = np.array([[x, y, z] for x in (0, 2) for y in (0, 2) for z in (0, 2)], float)\n"
             "op = Opening(c, np.ones(8))\n"
             "assert not op.fast\n"
@@ -186,9 +186,8 @@ def test_numpy_fallback_without_numba(tmp_path):
 def test_grid_queries_agree_with_the_k_d_trees():
     """The compiled rho (cell grids) gives the k-d trees' exact rho bitwise, near and far
     from the packing, and the compiled containment query the BallSet's values."""
-    from scoria.psd_opening import BallSet
     c, r = power_law_rsa(1500, 75.0, 0.425, 9.5, 6)
-    kd, grid = SolidDistance(c, r), psd_kernels.GridSolid(c, r)
+    kd, grid = SolidDistance(c, r), GridSolid(c, r)
     rng = np.random.default_rng(2)
     x = np.concatenate([rng.uniform(-40, 115, (3000, 3)), rng.uniform(20, 55, (3000, 3))])
     assert np.array_equal(kd.rho(x), grid.rho(x))
@@ -197,7 +196,7 @@ def test_grid_queries_agree_with_the_k_d_trees():
         assert np.array_equal(kd.nearest(x, k), grid.nearest(x, k)), k
     op = Opening(c, r, numba=False)
     balls = op.vertices
-    gb = psd_kernels.GridBalls(balls)
+    gb = GridBalls(balls)
     y = np.concatenate([x, op.vertex_centres + rng.normal(size=op.vertex_centres.shape) * 0.05])
     v0, i0 = balls.max_containing(y)
     v1, i1 = gb.max_containing(y)
@@ -208,4 +207,4 @@ def test_grid_queries_agree_with_the_k_d_trees():
     # a set with balls bigger than the grid's limit (4 cells) goes partly to the k-d classes
     big = BallSet(np.concatenate([balls.centres, [[37.0, 37, 37]]]),
                   np.concatenate([balls.radii, [30.0]]))
-    assert np.array_equal(big.max_containing(y)[0], psd_kernels.GridBalls(big).max_containing(y)[0])
+    assert np.array_equal(big.max_containing(y)[0], GridBalls(big).max_containing(y)[0])

@@ -1,6 +1,6 @@
 """Opening diameters P(x) against analytic holes and brute force over candidate centres.
 
-Brute force (independent of scoria.psd_opening): candidate centres g on a fine grid of
+Brute force (independent of scoria.psd): candidate centres g on a fine grid of
 spacing h with exact rho(g). Every grid ball B(g, rho(g)) is a void ball, so
 ``lo(x) = max {rho(g) : |g - x| <= rho(g)}`` is a rigorous lower bound of P(x)/2; and the
 grid node nearest to the optimal centre is within e = h sqrt(3)/2 of it, so
@@ -16,8 +16,7 @@ from scipy.spatial import cKDTree
 sys.path.insert(0, os.path.dirname(__file__))
 from packings import fcc, simple_cubic  # noqa: E402
 
-from scoria.psd_opening import Opening  # noqa: E402
-from scoria.psd_solid import SolidDistance  # noqa: E402
+from scoria.psd import Opening, SolidDistance  # noqa: E402
 
 
 def brute_force_bounds(centres, radii, x, lo_box, hi_box, h):
@@ -137,7 +136,7 @@ def test_every_ball_is_certified():
 
 def test_tangent_balls_closed_form_touches_all_four():
     """Cramer's-rule tangent balls: both solutions externally tangent to the 4 spheres."""
-    from scoria.psd_opening import tangent_balls
+    from scoria.psd import tangent_balls
     rng = np.random.default_rng(7)
     C = rng.uniform(0, 4, (500, 4, 3))
     R = rng.uniform(0.2, 1.5, (500, 4))
@@ -157,7 +156,7 @@ def test_tangent_balls_closed_form_touches_all_four():
 
 
 def test_hull_weights_are_barycentric():
-    from scoria.psd_opening import _hull_weights
+    from scoria.psd._geometry import _hull_weights
     rng = np.random.default_rng(8)
     n = rng.normal(size=(400, 4, 3))
     n /= np.linalg.norm(n, axis=2, keepdims=True)
@@ -180,7 +179,7 @@ def test_hull_weights_are_barycentric():
 def test_ballset_matches_brute_force_with_huge_outside_balls():
     """Containment queries against all pairs, with the kind of balls a packing's hull makes
     (few, enormous, centred far outside) next to many small ones."""
-    from scoria.psd_opening import BallSet
+    from scoria.psd import BallSet
     rng = np.random.default_rng(9)
     small_c = rng.uniform(0, 10, (3000, 3))
     small_r = rng.uniform(0.05, 1.5, 3000)
@@ -207,12 +206,12 @@ def test_two_threads_give_the_same_diameters():
     op2 = Opening(c, r, workers=2)
     assert np.array_equal(op1.vertex_radii, op2.vertex_radii)
     x = random_void_points(op1, [2.5] * 3, [5.5] * 3, 300, seed=6)
-    from scoria import psd_opening
-    chunk, psd_opening.CHUNK = psd_opening.CHUNK, 64                   # several chunks per thread
+    from scoria.psd import _opening
+    chunk, _opening.CHUNK = _opening.CHUNK, 64                         # several chunks per thread
     try:
         assert np.array_equal(op1.diameters(x)[0], op2.diameters(x)[0])
     finally:
-        psd_opening.CHUNK = chunk
+        _opening.CHUNK = chunk
 
 
 def test_wide_polydisperse_power_law_matches_brute_force():
@@ -316,7 +315,7 @@ def test_ball_through_point_is_globally_optimal(r_min, r_max, n, edge, seed):
 def cap_terms(n_points, k):
     """Terms a (n, k), b (n, k, 3) of H for random void points of a small ratio-22 packing
     (with the packing (c, r) and the points x)."""
-    from scoria.psd_opening import _inverted
+    from scoria.psd._through import _inverted
     c, r = power_law_rsa(300, 30.0, 0.425, 9.5, 8)
     solid = SolidDistance(c, r)
     rng = np.random.default_rng(8)
@@ -329,7 +328,7 @@ def cap_terms(n_points, k):
 def test_caps_cover_against_dense_directions():
     """caps_cover(level) proves min_u H(u) >= level: it must say True below the minimum of H
     over 20,000 directions (minus the grid's error) and False above it."""
-    from scoria.psd_opening import caps_cover, fibonacci_directions
+    from scoria.psd import caps_cover, fibonacci_directions
     a, b, _, _, x = cap_terms(300, 8)
     dirs = fibonacci_directions(20000)
     Hmin = np.array([(a[i][None] + dirs @ b[i].T).max(axis=1).min() for i in range(len(x))])
@@ -365,7 +364,7 @@ def test_apollonius_enumeration_returns_empty_local_maxima():
     force over all spheres of a ratio-22 packing: empty, tangent to >= 4, no uphill step);
     on the simple cubic lattice it finds the 4^3 cube centres of a 5^3 lattice, all of
     radius sqrt(3) - 1."""
-    from scoria.psd_opening import apollonius_vertices
+    from scoria.psd import apollonius_vertices
     c, r = simple_cubic(5, 1.0)
     C, R, mx = apollonius_vertices(SolidDistance(c, r))
     assert mx.sum() == 64 and np.allclose(R[mx], np.sqrt(3) - 1)

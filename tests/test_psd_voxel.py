@@ -7,9 +7,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 from test_psd_opening import random_void_points, rsa_packing  # noqa: E402
 
-from scoria.psd import distribution  # noqa: E402
-from scoria.psd_opening import Opening  # noqa: E402
-from scoria.psd_voxel import VoxelOpening  # noqa: E402
+from scoria.psd import Opening, VoxelOpening, distribution  # noqa: E402
 
 
 def test_f3v_agrees_with_voxel_local_thickness():

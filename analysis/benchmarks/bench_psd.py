@@ -41,10 +41,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.p
 from scoria.atomic import write_json  # noqa: E402
 from scoria.domain import Box  # noqa: E402
 from scoria.progress import Progress  # noqa: E402
-from scoria.psd import sample_void_points  # noqa: E402
-from scoria.psd_opening import Opening, regular_simplices  # noqa: E402
-from scoria.psd_solid import SolidDistance  # noqa: E402
-from scoria.psd_voxel import VoxelOpening  # noqa: E402
+from scoria.psd import Opening, SolidDistance, VoxelOpening, regular_simplices, sample_void_points  # noqa: E402
 
 
 def power_law_radii(n, r_min, r_max, q, rng):
@@ -192,7 +189,7 @@ def main(argv=None):
     ap.add_argument("--compare-skip", type=float, default=0,
                     help="on this many points, time the path with and without the skip, alternated")
     ap.add_argument("--no-numba", action="store_true",
-                    help="the numpy path even where numba is installed (scoria.psd_kernels)")
+                    help="the numpy path even where numba is installed (scoria.psd._numba)")
     ap.add_argument("--compare-numba", type=float, default=0,
                     help="on this many points, time the numpy and the numba path, alternated")
     ap.add_argument("--seed", type=int, default=0)

@@ -17,7 +17,7 @@ True
 import numpy as np
 from scipy import ndimage
 
-from .psd_solid import SolidDistance
+from ._solid import SolidDistance
 
 
 class VoxelOpening:

@@ -12,7 +12,7 @@ import os
 
 import numpy as np
 
-from .atomic import save_figure
+from ..atomic import save_figure
 
 
 def _fig():

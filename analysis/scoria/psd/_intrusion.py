@@ -24,17 +24,31 @@ that poke through a throat into the next cell without being centred on a vertex,
 or the point's best ball are not candidates, so V is a lower bound of the exact curve by at
 most the volume of those caps.
 
->>> # see tests/test_psd_intrusion.py for the simple cubic lattice check
+>>> import numpy as np
+>>> from scoria.domain import Box
+>>> from scoria.psd import Opening
+>>> g = np.arange(4) * 2.0                                  # 4^3 unit spheres, spacing 2
+>>> c = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3)
+>>> op = Opening(c, np.ones(len(c)))
+>>> x = np.array([[3.0, 3.0, 3.0]])                         # centre of the middle cell
+>>> P, centre, r = op.diameters(x)
+>>> I = Intrusion(op, Box([2, 2, 2], [4, 4, 4])).diameters(x, centre, r)
+>>> round(float(P[0]), 6), round(float(I[0]), 6)            # 2 (sqrt 3 - 1), 2 (sqrt 2 - 1): its throat
+(1.464102, 0.828427)
+
+The simple cubic lattice check over the whole curve: tests/test_psd.py
+(``test_sc_intrusion_exact_below_throat_and_above_caps``).
 """
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import breadth_first_order, minimum_spanning_tree
 
-from .psd_opening import BallSet, tangent_balls
+from ._balls import BallSet
+from ._geometry import tangent_balls
 
 
 class Intrusion:
-    """Reach levels of the Delaunay cells of an :class:`scoria.psd_opening.Opening`.
+    """Reach levels of the Delaunay cells of an :class:`scoria.psd.Opening`.
 
     Parameters
     ----------

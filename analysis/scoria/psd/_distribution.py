@@ -1,16 +1,17 @@
-"""Pore size distribution F3V(p) of a sphere packing in its cmc (paper 4.4, Matheron).
+"""Pore size distribution F3V(p) of a sphere packing in its cmc (paper 4.4, Matheron):
+:func:`analyze_psd`.
 
 Definitions
 -----------
 * ``P(x)`` (m): for a void point x, the diameter of the largest ball in the void (all
   spheres count as solid, also those outside the cmc) containing x
-  (:mod:`scoria.psd_opening`, exact for the sphere geometry, no voxels).
+  (:mod:`scoria.psd._opening`, exact for the sphere geometry, no voxels).
 * ``F3V(p) = Prob(P(x) <= p)`` over void points x uniform in the cmc: the fraction of the
   void inaccessible to a sphere of diameter p; ``f3V = dF3V/dp`` (1/m), eq. (7).
 * Mean and median pore diameter: of P(x) over the void points (m), also divided by Dmax and
   Dmin; 95 % intervals by bootstrap of the point sample.
 * Intrusion (Purcell) curve ``V(p)``: the fraction of the void reachable by a sphere of
-  diameter p from outside the cmc (:mod:`scoria.psd_intrusion`); ``V <= 1 - F3V``.
+  diameter p from outside the cmc (:mod:`scoria.psd._intrusion`); ``V <= 1 - F3V``.
 
 The random points are drawn uniform in the cmc until ``n_points`` of them fall in the void
 (the paper's method, which also estimates the porosity).
@@ -29,10 +30,13 @@ import warnings
 
 import numpy as np
 
-from .errors import ScoriaInputError
-from .progress import Progress
-from .psd_intrusion import Intrusion
-from .psd_opening import CERT_TOL, Opening
+from ..errors import ScoriaInputError
+from ..progress import Progress
+from ._figures import draw_psd_figures
+from ._intrusion import Intrusion
+from ._opening import Opening
+from ._solid import SolidDistance
+from ._through import CERT_TOL
 
 #: fewest void points for which a distribution is reported
 MIN_VOID_POINTS = 50
@@ -43,7 +47,6 @@ N_BOOT = 200
 
 def overlap_check(centres, radii, solid=None):
     """Largest overlap depth between two spheres, as a fraction of the smaller radius."""
-    from .psd_solid import SolidDistance
     solid = SolidDistance(centres, radii) if solid is None else solid
     k = min(9, len(radii))
     if k < 2:
@@ -140,7 +143,6 @@ def analyze_psd(packing, cube, n_points=100_000, seed=0, out_dir=None, progress=
     stream = None if not progress else __import__("sys").stderr
     if stream:
         print(f"psd: building the Apollonius vertex balls of {len(packing.radii)} spheres", file=stream, flush=True)
-    from .psd_solid import SolidDistance
     solid = SolidDistance(packing.centres, packing.radii)
     warn = []
     pts, tried, found = sample_void_points(solid, cube, n_points, seed)
@@ -201,6 +203,5 @@ def analyze_psd(packing, cube, n_points=100_000, seed=0, out_dir=None, progress=
             res[f"psd_{key}_over_{name}"] = v / d
             res[f"psd_{key}_over_{name}_ci95"] = [ci[0] / d, ci[1] / d]
     if out_dir is not None:
-        from .psd_figures import draw_psd_figures
         res["psd_figures"] = draw_psd_figures(res, packing, out_dir, label)
     return res
