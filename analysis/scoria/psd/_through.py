@@ -48,8 +48,9 @@ searched (candidates within ``SKIP_SLACK`` of the level count as uncovered, so r
 only cancel a skip). Skipped: ~40 % of the benchmark's points, 33 % of Finney's.
 
 Compiled twins (numba, :mod:`scoria.psd._numba`), one loop per point over the same
-candidates in the same order: :func:`_local_search_jit` (coarse search + :func:`_polish_one`),
-:func:`_uncovered_direction_jit` (:func:`_uncovered_one`), :func:`_certify_global_jit`,
+candidates in the same order: :func:`_local_search_jit` (coarse search + :func:`_polish_one`,
+itself :func:`_pool_one` + :func:`_candidates_one` per round), :func:`_uncovered_direction_jit`
+(:func:`_uncovered_one` after :func:`_open_caps_one`), :func:`_certify_global_jit`,
 :func:`_caps_cover_jit`.
 
 >>> import numpy as np
@@ -248,6 +249,83 @@ def _active_candidates(A, B, valid):
     return np.concatenate([single, pair, tp, tm], axis=1)
 
 
+@_jit
+def _candidates_one(a, b, pool, nv, T, cand):
+    """The closed-form candidates of the pool of one point (numpy: :func:`_active_candidates`)
+    into cand: every single, pair, then triple (+, then -) of the T slots, NaN where a slot
+    is at or beyond nv (no term)."""
+    ci = 0
+    for i in range(T):                                  # singles
+        if i < nv:
+            p = pool[i]
+            bn = _norm3(b[p, 0], b[p, 1], b[p, 2])
+            cand[ci, 0] = -b[p, 0] / bn
+            cand[ci, 1] = -b[p, 1] / bn
+            cand[ci, 2] = -b[p, 2] / bn
+        else:
+            cand[ci, :] = np.nan
+        ci += 1
+    for i in range(T):                                  # pairs
+        for j in range(i + 1, T):
+            if j < nv:
+                pi, pj = pool[i], pool[j]
+                g0 = b[pi, 0] - b[pj, 0]
+                g1 = b[pi, 1] - b[pj, 1]
+                g2 = b[pi, 2] - b[pj, 2]
+                rhs = a[pj] - a[pi]
+                gg = _dot3(g0, g1, g2, g0, g1, g2)
+                f = rhs / gg
+                u00, u01, u02 = g0 * f, g1 * f, g2 * f
+                uu = 1.0 - _dot3(u00, u01, u02, u00, u01, u02)
+                rad = math.sqrt(uu) if uu >= 0.0 else np.nan
+                f2 = _dot3(b[pi, 0], b[pi, 1], b[pi, 2], g0, g1, g2) / gg
+                bp0 = b[pi, 0] - g0 * f2
+                bp1 = b[pi, 1] - g1 * f2
+                bp2 = b[pi, 2] - g2 * f2
+                nb = _norm3(bp0, bp1, bp2)
+                cand[ci, 0] = u00 - rad * (bp0 / nb)
+                cand[ci, 1] = u01 - rad * (bp1 / nb)
+                cand[ci, 2] = u02 - rad * (bp2 / nb)
+            else:
+                cand[ci, :] = np.nan
+            ci += 1
+    n_tri = T * (T - 1) * (T - 2) // 6
+    tq = 0
+    for i in range(T):                                  # triples: + then -
+        for j in range(i + 1, T):
+            for k in range(j + 1, T):
+                c_p, c_m = ci + tq, ci + n_tri + tq
+                tq += 1
+                if k >= nv:
+                    cand[c_p, :] = np.nan
+                    cand[c_m, :] = np.nan
+                    continue
+                pi, pj, pk = pool[i], pool[j], pool[k]
+                g0 = b[pi, 0] - b[pj, 0]
+                g1 = b[pi, 1] - b[pj, 1]
+                g2 = b[pi, 2] - b[pj, 2]
+                h0 = b[pi, 0] - b[pk, 0]
+                h1 = b[pi, 1] - b[pk, 1]
+                h2 = b[pi, 2] - b[pk, 2]
+                rhs = a[pj] - a[pi]
+                rhs2 = a[pk] - a[pi]
+                w0, w1, w2 = _cross3(g0, g1, g2, h0, h1, h2)
+                ww = _dot3(w0, w1, w2, w0, w1, w2)
+                x0, x1, x2 = _cross3(h0, h1, h2, w0, w1, w2)
+                y0, y1, y2 = _cross3(w0, w1, w2, g0, g1, g2)
+                u00 = (rhs * x0 + rhs2 * y0) / ww
+                u01 = (rhs * x1 + rhs2 * y1) / ww
+                u02 = (rhs * x2 + rhs2 * y2) / ww
+                arg = (1.0 - _dot3(u00, u01, u02, u00, u01, u02)) / ww
+                t = math.sqrt(arg) if arg >= 0.0 else np.nan
+                cand[c_p, 0] = u00 + t * w0
+                cand[c_p, 1] = u01 + t * w1
+                cand[c_p, 2] = u02 + t * w2
+                cand[c_m, 0] = u00 - t * w0
+                cand[c_m, 1] = u01 - t * w1
+                cand[c_m, 2] = u02 - t * w2
+
+
 def _pool(h_best, nb_count, T):
     """Pool of term indices (n, T) and validity: the terms that are maximal at the best
     coarse directions (``h_best`` (n, m) argmax indices), then the nearest spheres."""
@@ -270,6 +348,24 @@ def _pool(h_best, nb_count, T):
         pool = np.concatenate([pool, np.zeros((n, pad), pool.dtype)], axis=1)
         valid = np.concatenate([valid, np.zeros((n, pad), bool)], axis=1)
     return pool, valid
+
+
+@_jit
+def _pool_one(sup, n_sup, n_near, T, pool):
+    """The pool of one point (numpy: :func:`_pool`) into pool (T,): the n_sup terms of sup,
+    then the n_near nearest spheres, first occurrences, up to T; returns how many (nv)."""
+    nv = 0
+    for c in range(n_sup + n_near):
+        t = sup[c] if c < n_sup else c - n_sup
+        dup = False
+        for q in range(nv):
+            if pool[q] == t:
+                dup = True
+                break
+        if not dup and nv < T:
+            pool[nv] = t
+            nv += 1
+    return nv
 
 
 def _polish(a, b, support, u, Hu, T):
@@ -309,88 +405,8 @@ def _polish_one(a, b, support, u, Hu, T, n_near, n_rounds, n_best):
     n_sup = len(sup)
     nn = min(n_near, K)
     for _ in range(n_rounds):
-        # pool: the support's terms, then the nearest spheres, first occurrences, up to T
-        nv = 0
-        for c in range(n_sup + nn):
-            t = sup[c] if c < n_sup else c - n_sup
-            dup = False
-            for q in range(nv):
-                if pool[q] == t:
-                    dup = True
-                    break
-            if not dup and nv < T:
-                pool[nv] = t
-                nv += 1
-        ci = 0
-        for i in range(T):                                  # singles
-            if i < nv:
-                p = pool[i]
-                bn = _norm3(b[p, 0], b[p, 1], b[p, 2])
-                cand[ci, 0] = -b[p, 0] / bn
-                cand[ci, 1] = -b[p, 1] / bn
-                cand[ci, 2] = -b[p, 2] / bn
-            else:
-                cand[ci, :] = np.nan
-            ci += 1
-        for i in range(T):                                  # pairs
-            for j in range(i + 1, T):
-                if j < nv:
-                    pi, pj = pool[i], pool[j]
-                    g0 = b[pi, 0] - b[pj, 0]
-                    g1 = b[pi, 1] - b[pj, 1]
-                    g2 = b[pi, 2] - b[pj, 2]
-                    rhs = a[pj] - a[pi]
-                    gg = _dot3(g0, g1, g2, g0, g1, g2)
-                    f = rhs / gg
-                    u00, u01, u02 = g0 * f, g1 * f, g2 * f
-                    uu = 1.0 - _dot3(u00, u01, u02, u00, u01, u02)
-                    rad = math.sqrt(uu) if uu >= 0.0 else np.nan
-                    f2 = _dot3(b[pi, 0], b[pi, 1], b[pi, 2], g0, g1, g2) / gg
-                    bp0 = b[pi, 0] - g0 * f2
-                    bp1 = b[pi, 1] - g1 * f2
-                    bp2 = b[pi, 2] - g2 * f2
-                    nb = _norm3(bp0, bp1, bp2)
-                    cand[ci, 0] = u00 - rad * (bp0 / nb)
-                    cand[ci, 1] = u01 - rad * (bp1 / nb)
-                    cand[ci, 2] = u02 - rad * (bp2 / nb)
-                else:
-                    cand[ci, :] = np.nan
-                ci += 1
-        n_tri = T * (T - 1) * (T - 2) // 6
-        tq = 0
-        for i in range(T):                                  # triples: + then -
-            for j in range(i + 1, T):
-                for k in range(j + 1, T):
-                    c_p, c_m = ci + tq, ci + n_tri + tq
-                    tq += 1
-                    if k >= nv:
-                        cand[c_p, :] = np.nan
-                        cand[c_m, :] = np.nan
-                        continue
-                    pi, pj, pk = pool[i], pool[j], pool[k]
-                    g0 = b[pi, 0] - b[pj, 0]
-                    g1 = b[pi, 1] - b[pj, 1]
-                    g2 = b[pi, 2] - b[pj, 2]
-                    h0 = b[pi, 0] - b[pk, 0]
-                    h1 = b[pi, 1] - b[pk, 1]
-                    h2 = b[pi, 2] - b[pk, 2]
-                    rhs = a[pj] - a[pi]
-                    rhs2 = a[pk] - a[pi]
-                    w0, w1, w2 = _cross3(g0, g1, g2, h0, h1, h2)
-                    ww = _dot3(w0, w1, w2, w0, w1, w2)
-                    x0, x1, x2 = _cross3(h0, h1, h2, w0, w1, w2)
-                    y0, y1, y2 = _cross3(w0, w1, w2, g0, g1, g2)
-                    u00 = (rhs * x0 + rhs2 * y0) / ww
-                    u01 = (rhs * x1 + rhs2 * y1) / ww
-                    u02 = (rhs * x2 + rhs2 * y2) / ww
-                    arg = (1.0 - _dot3(u00, u01, u02, u00, u01, u02)) / ww
-                    t = math.sqrt(arg) if arg >= 0.0 else np.nan
-                    cand[c_p, 0] = u00 + t * w0
-                    cand[c_p, 1] = u01 + t * w1
-                    cand[c_p, 2] = u02 + t * w2
-                    cand[c_m, 0] = u00 - t * w0
-                    cand[c_m, 1] = u01 - t * w1
-                    cand[c_m, 2] = u02 - t * w2
+        nv = _pool_one(sup, n_sup, nn, T, pool)
+        _candidates_one(a, b, pool, nv, T, cand)
         m = -1
         for c in range(nc):
             c0, c1, c2 = cand[c, 0], cand[c, 1], cand[c, 2]
@@ -490,10 +506,11 @@ def _uncovered_direction(a, b, level, slack=1e-12):
 
 
 @_jit
-def _uncovered_one(a, b, level, slack, v):
-    """A direction v (3,) (written in place) with H(v) <= level if the caps
-    {b_k . u >= level - a_k} leave one (numpy: :func:`_uncovered_direction`); returns H(v)
-    (inf where no candidate passes: the caps cover the sphere)."""
+def _open_caps_one(a, b, level, keep):
+    """The caps {b_k . u >= level - a_k} of one point that can bound the uncovered region
+    (numpy: the first part of :func:`_uncovered_direction`): their indices into keep (K,),
+    the caps with a circle (cap_cos < 1) that lie inside no other cap, biggest first
+    (stable); returns how many."""
     K = len(a)
     bn = np.empty(K)
     cap = np.empty(K)
@@ -506,7 +523,6 @@ def _uncovered_one(a, b, level, slack, v):
         cap[k] = cc if cc < 1.0 else np.inf
         theta[k] = math.acos(max(cap[k], -1.0)) if cap[k] < np.inf else np.nan
     # a cap inside another one makes no candidate
-    keep = np.empty(K, np.int64)
     Ka = 0
     for k in range(K):
         if not cap[k] < np.inf:
@@ -523,9 +539,6 @@ def _uncovered_one(a, b, level, slack, v):
         if not inside:
             keep[Ka] = k
             Ka += 1
-    v[0] = v[1] = v[2] = np.nan
-    if Ka == 0:
-        return np.inf
     # biggest cap first (stable insertion sort by cap_cos)
     for s in range(1, Ka):
         t = keep[s]
@@ -534,6 +547,20 @@ def _uncovered_one(a, b, level, slack, v):
             keep[j + 1] = keep[j]
             j -= 1
         keep[j + 1] = t
+    return Ka
+
+
+@_jit
+def _uncovered_one(a, b, level, slack, v):
+    """A direction v (3,) (written in place) with H(v) <= level if the caps
+    {b_k . u >= level - a_k} leave one (numpy: :func:`_uncovered_direction`); returns H(v)
+    (inf where no candidate passes: the caps cover the sphere)."""
+    K = len(a)
+    keep = np.empty(K, np.int64)
+    Ka = _open_caps_one(a, b, level, keep)
+    v[0] = v[1] = v[2] = np.nan
+    if Ka == 0:
+        return np.inf
     A = np.empty(Ka)
     B = np.empty((Ka, 3))
     for s in range(Ka):
