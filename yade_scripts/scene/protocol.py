@@ -168,6 +168,60 @@ def enter_final_stage(params):
             f"{nm['final_damping']:g}, {quench}")
 
 
+def _unload(params, state, ckpt, label):
+    """The unloading stage: s halved every numerics.unload_steps steps from state["s_now"] to 1,
+    the side walls frictionless for the first numerics.unload_release_steps of each halving;
+    checkpointed after each halving (``settle``)."""
+    from .builder import rescale_grain_density, set_time_step
+    per_stage = int(params["numerics"]["unload_steps"])
+    print(f"[{label}] unloading from density x {state['s_now']:g} to the real density, "
+          f"halving every {per_stage} steps", flush=True)
+    # Frictionless walls for the first unload_release_steps of every halving: with friction
+    # all along, the walls hold the packing compressed like a cork in a bottle -- measured
+    # (smoke, s = 300, walls.mu 0.7): after unloading the floor still carried 68 x the real
+    # weight and the mean contact force was 71 x the unscaled one. Frictionless walls for a
+    # whole halving let the grains along them slide down and add contacts (smoke: +2.6 % at
+    # 5,000 steps, +5 % at 20,000 per halving), and releasing the cork only at the end opened
+    # contacts (-10 %): so the walls let go only while the packing rebounds elastically from
+    # each halving (a few column periods; the period in steps does not depend on s), and
+    # hold again afterwards (docs/specimen.md). Only the side walls let go by default
+    # (unload_release_floor): with a frictionless floor too, a smoke run without rolling
+    # resistance kept creeping after the release and never met the criterion in 5e5 steps.
+    release = int(params["numerics"]["unload_release_steps"])
+    floor = () if params["numerics"].get("unload_release_floor", True) else \
+        tuple(int(k) for k, v in state.get("walls", {}).items() if v == "floor")
+    runner = StageRunner(params, state, ckpt, f"{label} unload")
+    while state["s_now"] > 1.0:
+        set_wall_friction(0.0 if release > 0 else params["walls"]["mu"], params["material"]["mu_f"],
+                          keep=floor)
+        new = max(1.0, state["s_now"] / 2.0)
+        rescale_grain_density(new / state["s_now"])
+        state["s_now"] = new
+        dt, dt_pw = set_time_step(params)
+        # The halving and its release window were validated in simulated time at dt_safety x
+        # PWaveTimeStep (docs/specimen.md); when the rotational cap makes dt smaller, both are
+        # stretched to the same simulated time. Measured (smoke, 5 + 5 seeds, dt 0.39 instead
+        # of 0.6 PW): N_c +3.6 % against the unscaled runs without the stretch, +4.0 % with it,
+        # so the stretch is not what keeps the device off the scatter (docs/specimen.md).
+        stretch = max(1.0, dt_pw / dt)
+        steps_now, release_now = int(round(per_stage * stretch)), int(round(release * stretch))
+        end = O.iter + steps_now
+
+        def progress(new=new, steps_now=steps_now, end=end):
+            left = (end - O.iter + steps_now * math.ceil(math.log2(max(new, 1.0)))) / max(runner.steps_per_s(), 1e-9)
+            settled, total = _settled(params["equilibrium"]["settled_speed"])
+            return (f"density x {new:g}, step {O.iter}, t = {O.time:.4g} s, unbalanced force "
+                    f"{utils.unbalancedForce():.3g}, settled {settled}/{total} spheres, "
+                    f"{runner.steps_per_s():.0f} steps/s, ~{left:.0f} s left (unloading step budget)")
+        runner.run(min(release_now, steps_now), progress)      # the release window, exactly
+        if release_now < steps_now:
+            set_wall_friction(params["walls"]["mu"], params["material"]["mu_f"])
+            runner.run(steps_now - release_now, progress)
+        runner.checkpoint_if_due(f" (density x {new:g})")
+    state["consecutive"] = 0
+    state["stage"] = "final"
+
+
 def settle(params, state, ckpt, label="specimen"):
     """Deposit to equilibrium, then (density scaling s > 1 with numerics.unload_steps > 0) unload
     gradually to the real density (s halved every unload_steps steps, dt following sqrt(s)), then
@@ -183,7 +237,6 @@ def settle(params, state, ckpt, label="specimen"):
     ``state`` (checkpointed) carries the stage: deposit -> unload -> final -> done, so a resumed
     run continues where it was. Returns the final equilibrium dict; ``state`` gets
     deposit_equilibrium, deposit_steps, dt_deposit, final_stage (and final_equilibrium)."""
-    from .builder import rescale_grain_density, set_time_step
     s = params["numerics"]["density_scaling"]
     per_stage = int(params["numerics"]["unload_steps"])
     state.setdefault("stage", "deposit")
@@ -219,52 +272,7 @@ def settle(params, state, ckpt, label="specimen"):
         state["stage"] = ("unload" if per_stage > 0 else "done") if s > 1.0 else "final"
         state["consecutive"] = 0
     if state["stage"] == "unload":
-        print(f"[{label}] unloading from density x {state['s_now']:g} to the real density, "
-              f"halving every {per_stage} steps", flush=True)
-        # Frictionless walls for the first unload_release_steps of every halving: with friction
-        # all along, the walls hold the packing compressed like a cork in a bottle -- measured
-        # (smoke, s = 300, walls.mu 0.7): after unloading the floor still carried 68 x the real
-        # weight and the mean contact force was 71 x the unscaled one. Frictionless walls for a
-        # whole halving let the grains along them slide down and add contacts (smoke: +2.6 % at
-        # 5,000 steps, +5 % at 20,000 per halving), and releasing the cork only at the end opened
-        # contacts (-10 %): so the walls let go only while the packing rebounds elastically from
-        # each halving (a few column periods; the period in steps does not depend on s), and
-        # hold again afterwards (docs/specimen.md). Only the side walls let go by default
-        # (unload_release_floor): with a frictionless floor too, a smoke run without rolling
-        # resistance kept creeping after the release and never met the criterion in 5e5 steps.
-        release = int(params["numerics"]["unload_release_steps"])
-        floor = () if params["numerics"].get("unload_release_floor", True) else \
-            tuple(int(k) for k, v in state.get("walls", {}).items() if v == "floor")
-        runner = StageRunner(params, state, ckpt, f"{label} unload")
-        while state["s_now"] > 1.0:
-            set_wall_friction(0.0 if release > 0 else params["walls"]["mu"], params["material"]["mu_f"],
-                              keep=floor)
-            new = max(1.0, state["s_now"] / 2.0)
-            rescale_grain_density(new / state["s_now"])
-            state["s_now"] = new
-            dt, dt_pw = set_time_step(params)
-            # The halving and its release window were validated in simulated time at dt_safety x
-            # PWaveTimeStep (docs/specimen.md); when the rotational cap makes dt smaller, both are
-            # stretched to the same simulated time. Measured (smoke, 5 + 5 seeds, dt 0.39 instead
-            # of 0.6 PW): N_c +3.6 % against the unscaled runs without the stretch, +4.0 % with it,
-            # so the stretch is not what keeps the device off the scatter (docs/specimen.md).
-            stretch = max(1.0, dt_pw / dt)
-            steps_now, release_now = int(round(per_stage * stretch)), int(round(release * stretch))
-            end = O.iter + steps_now
-
-            def progress(new=new, steps_now=steps_now, end=end):
-                left = (end - O.iter + steps_now * math.ceil(math.log2(max(new, 1.0)))) / max(runner.steps_per_s(), 1e-9)
-                settled, total = _settled(params["equilibrium"]["settled_speed"])
-                return (f"density x {new:g}, step {O.iter}, t = {O.time:.4g} s, unbalanced force "
-                        f"{utils.unbalancedForce():.3g}, settled {settled}/{total} spheres, "
-                        f"{runner.steps_per_s():.0f} steps/s, ~{left:.0f} s left (unloading step budget)")
-            runner.run(min(release_now, steps_now), progress)      # the release window, exactly
-            if release_now < steps_now:
-                set_wall_friction(params["walls"]["mu"], params["material"]["mu_f"])
-                runner.run(steps_now - release_now, progress)
-            runner.checkpoint_if_due(f" (density x {new:g})")
-        state["consecutive"] = 0
-        state["stage"] = "final"
+        _unload(params, state, ckpt, label)
     if state["stage"] == "final":
         state["final_stage"] = enter_final_stage(params)
         print(f"[{label}] final settling at the real density: {state['final_stage']}", flush=True)
