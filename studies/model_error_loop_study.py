@@ -220,13 +220,13 @@ SEED_KEYS = ("model_seeds", "data_seeds", "control_seeds", "plan_seeds")
 
 def shifted_seeds(offset):
     """DEFAULTS' seed lists, every seed + ``offset``: another seed set for the same loop (the
-    robustness study of tests/test_hidden_effect_yade.py; another CPU follows other trajectories,
+    robustness study of tests/yade/test_hidden_effect_yade.py; another CPU follows other trajectories,
     which another seed set stands in for)."""
     return {k: [s + offset for s in DEFAULTS[k]] for k in SEED_KEYS}
 
 
 def robustness_row(res):
-    """The quantities tests/test_hidden_effect_yade.py asserts, from one loop's result."""
+    """The quantities tests/yade/test_hidden_effect_yade.py asserts, from one loop's result."""
     d = res["diag"]
     top = d["hidden"]["candidates"][0]
     row = {"baseline_chi2_per_dof": res["first"]["chi2_per_dof"], "baseline_fails": res["first"]["fails"],

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The margins of tests/test_repose_yade.py's smoke trend over other seeds.
+"""The margins of tests/yade/test_repose_yade.py's smoke trend over other seeds.
 
     python3 studies/repose_trend_study.py --seeds 2 3 4 --out runs/studies/repose_trend
 
@@ -20,7 +20,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCH = os.path.join(ROOT, "yade_scripts", "launch.py")
 YADE_PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-MU_F_LOW, MU_RS = 0.3, (0.0, 0.3, 0.9)        # as tests/test_repose_yade.py
+MU_F_LOW, MU_RS = 0.3, (0.0, 0.3, 0.9)        # as tests/yade/test_repose_yade.py
 
 
 def heap(out, seed, mu_r):

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The margins of tests/test_specimen_yade.py over many seeds: what a smoke specimen gives.
+"""The margins of tests/yade/test_specimen_yade.py over many seeds: what a smoke specimen gives.
 
     python3 studies/specimen_margins_study.py runs/studies/settling/runs/paper-*
 
@@ -23,7 +23,7 @@ sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
 
 from scene import gsd, packing  # noqa: E402
 
-#: (quantity, lower bound, upper bound) as asserted in tests/test_specimen_yade.py
+#: (quantity, lower bound, upper bound) as asserted in tests/yade/test_specimen_yade.py
 BOUNDS = {"core_porosity": (0.38, 0.53), "floor_load": (0.85, 1.2), "gsd_max_dev_pp": (None, 3.0),
           "max_relative_overlap": (None, 0.01), "coordination_number": (0.0, None)}
 

@@ -18,6 +18,10 @@ SYSTEM_PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sy
 
 if YADE_SCRIPTS not in sys.path:
     sys.path.insert(0, YADE_SCRIPTS)
+# shared fixtures and synthetic packings of every group (tests/analysis, tests/scene, tests/yade)
+HELPERS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "helpers")
+if HELPERS not in sys.path:
+    sys.path.insert(0, HELPERS)
 
 
 def launch(*args, timeout=600):

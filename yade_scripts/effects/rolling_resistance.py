@@ -9,7 +9,7 @@ in both conventions. Maximum rolling moment M* = maxRollPl * Fn, with maxRollPl 
 
 * ``yade_min`` (default; every run before 2026-12-13): YADE's own value,
   maxRollPl = min(etaRoll1 R1, etaRoll2 R2) = mu_r min(R1, R2); against a box or facet wall
-  mu_r R (YADE gives the wall the grain's radius; checked in tests/test_rolling_convention_yade.py).
+  mu_r R (YADE gives the wall the grain's radius; checked in tests/yade/test_rolling_convention_yade.py).
 * ``pfc_effective``: Itasca PFC's rolling-resistance linear model (the paper's software),
   maxRollPl = mu_r R1 R2 / (R1 + R2) grain-grain, mu_r R grain-wall. For equal spheres this is half
   of yade_min: PFC mu_r = 2 x the yade_min mu_r giving the same M*.

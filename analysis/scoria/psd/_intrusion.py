@@ -36,7 +36,7 @@ most the volume of those caps.
 >>> round(float(P[0]), 6), round(float(I[0]), 6)            # 2 (sqrt 3 - 1), 2 (sqrt 2 - 1): its throat
 (1.464102, 0.828427)
 
-The simple cubic lattice check over the whole curve: tests/test_psd.py
+The simple cubic lattice check over the whole curve: tests/analysis/test_psd.py
 (``test_sc_intrusion_exact_below_throat_and_above_caps``).
 """
 import numpy as np

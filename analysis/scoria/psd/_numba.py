@@ -27,7 +27,7 @@ index (numpy's quicksort breaks ties in no fixed order), and the covering test o
 uses only its own caps (numpy pads a block of points to the block's largest number of caps
 with terms that are covered or capless, which change nothing but rounding). So results agree
 to rounding, not bitwise in general (measured on 2x10^4 benchmark points: equal to 2e-15
-Dmin; see tests/test_psd_kernels.py and docs/psd.md, "Benchmark, third round").
+Dmin; see tests/analysis/test_psd_kernels.py and docs/psd.md, "Benchmark, third round").
 
 numba's on-disk cache (``cache=True``) is keyed by each function's own source file: a kernel
 in another module keeps its cached machine code when only a primitive of this file changes.

@@ -2,7 +2,7 @@
 
 Each case asserts the exit status, that stderr is one line naming the file / option / field and
 holds no traceback, and that nothing outside the command's own output changed (the whole tmp
-tree is hashed before and after). Run folders are synthetic (tests/packings.py), no YADE.
+tree is hashed before and after). Run folders are synthetic (tests/helpers/packings.py), no YADE.
 """
 import hashlib
 import json
@@ -17,7 +17,7 @@ import yaml
 from model_error_fixtures import make_run, run_scoria
 from packings import simple_cubic, write_run
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PAPER = os.path.join(ROOT, "params", "measurements", "paper.yaml")
 SMOKE_NOISE = os.path.join(ROOT, "params", "measurements", "smoke_noise.yaml")
 FAST = ["--cmc-edge", "4", "--points", "2000", "--sensitivity-points", "1000", "--no-psd", "--quiet",

@@ -15,7 +15,7 @@ import yaml
 
 from scoria.repose import measure_run
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LAUNCH = os.path.join(ROOT, "yade_scripts", "launch.py")
 SCRIPT = os.path.join(ROOT, "yade_scripts", "repose.py")
 YADE_PY = "/usr/bin/python3"          # the launcher runs under YADE's Python

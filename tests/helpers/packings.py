@@ -97,7 +97,7 @@ def write_run(folder, centres, radii, meta=None, contacts=None, wall_contacts=No
     return folder
 
 
-FINNEY = os.path.join(os.path.dirname(__file__), os.pardir, os.pardir, "shared", "data",
+FINNEY = os.path.join(os.path.dirname(__file__), os.pardir, os.pardir, os.pardir, "shared", "data",
                       "finney", "spheres.txt")
 if not os.path.isfile(FINNEY):
     FINNEY = "/work/shared/data/finney/spheres.txt"

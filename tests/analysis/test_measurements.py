@@ -10,7 +10,7 @@ from scoria.measurements import from_runs, load_measurements, parse_noise, save_
 
 from model_error_fixtures import make_run, run_scoria as _scoria
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PAPER = os.path.join(ROOT, "params", "measurements", "paper.yaml")
 
 

@@ -17,7 +17,7 @@ import pytest
 
 from conftest import run_yade_probe
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
 
 from scene import rolling_radius  # noqa: E402

@@ -178,7 +178,7 @@ def test_warns_when_the_seed_scatter_rests_on_too_few_runs():
 def test_plan_table_rows_resolve_with_the_launchers_params(tmp_path):
     """Every row of a --plan table is accepted by launch.py batch's resolver (scene/params.py)."""
     import sys
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     sys.path.insert(0, os.path.join(root, "yade_scripts"))
     try:
         from scene import params as P, table

@@ -12,7 +12,7 @@ from scoria.measurements import save_measurements, validate
 
 from model_error_fixtures import make_run, run_scoria as _scoria
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ALPHA = list(range(-90, 91, 15))
 
 

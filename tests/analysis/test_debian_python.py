@@ -7,11 +7,11 @@ import subprocess
 import pytest
 
 PY = "/usr/bin/python3"
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 SCRIPT = r"""
 import json, math, sys, tempfile, os
-sys.path.insert(0, os.path.join(%(root)r, "tests"))
+sys.path.insert(0, os.path.join(%(root)r, "tests", "helpers"))
 import numpy as np
 from packings import simple_cubic, fcc, write_run
 from scoria.domain import Box

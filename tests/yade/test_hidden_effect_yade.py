@@ -38,7 +38,7 @@ import sys
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "studies"))
 pytestmark = [pytest.mark.yade, pytest.mark.slow]
 
@@ -82,7 +82,7 @@ def test_diagnose_recovers_the_hidden_strength_within_its_stated_uncertainty(loo
     # The response saturates above mu_r ~ 0.25, so the data cannot tell 0.5 from 0.8: the honest
     # answer is a wide interval. The 95 % interval (Delta chi2 = 4 envelope) must hold the truth;
     # a 1 sigma interval misses it a third of the time by definition, so one realisation of the
-    # data cannot test it (tests/test_diagnose.py checks its coverage over many). Until
+    # data cannot test it (tests/analysis/test_diagnose.py checks its coverage over many). Until
     # 2026-12-13 the quadratic response overshot between the plan's strengths and stated
     # [0.71, 0.88] for the truth 0.5.
     lo, hi = top["interval_95"]

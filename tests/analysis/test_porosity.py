@@ -173,7 +173,7 @@ def test_benchmark_script_small_run(capsys):
     """The benchmark runs and its three classifiers agree point by point (small sizes)."""
     import importlib.util
     import os
-    path = os.path.join(os.path.dirname(__file__), os.pardir, "analysis", "benchmarks", "bench_porosity.py")
+    path = os.path.join(os.path.dirname(__file__), os.pardir, os.pardir, "analysis", "benchmarks", "bench_porosity.py")
     spec = importlib.util.spec_from_file_location("bench_porosity", path)
     bench = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(bench)

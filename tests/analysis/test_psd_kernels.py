@@ -168,7 +168,7 @@ def test_switch(monkeypatch):
 def test_numpy_fallback_without_numba(tmp_path):
     """With numba unimportable (as under Debian's python3) the package still computes P(x)."""
     (tmp_path / "numba.py").write_text("raise ImportError('no numba here')\n")
-    analysis = os.path.join(os.path.dirname(__file__), os.pardir, "analysis")
+    analysis = os.path.join(os.path.dirname(__file__), os.pardir, os.pardir, "analysis")
     code = ("import numpy as np\n"
             "from scoria.psd import Opening, _numba\n"
             "assert not _numba.AVAILABLE\n"
