@@ -1,0 +1,105 @@
+"""Where a run's time goes: time N steps of a checkpointed scene engine by engine.
+
+Run (headless; -jN sets YADE's OpenMP threads):
+    yade -jN -n -x yade_scripts/profile_checkpoint.py RUN_DIR N_STEPS OUT.json [VERLET]
+
+VERLET (optional): the collider's verletDist for the timed steps (m; negative: a fraction of the
+smallest radius, YADE's convention), to measure what the potential interactions cost.
+
+Loads RUN_DIR/.checkpoint (scene.yade.gz, state.json, params.yaml: a specimen killed or still
+running), puts back the Python engines of the stage it was in (scene/protocol.py; a loaded scene
+has the PyRunners but not the functions they call), switches on ``O.timingEnabled`` and runs
+N_STEPS. Writes OUT.json: per engine the wall time (s) and its share, the step rate, particle-steps
+per s, the number of real interactions and the threads; prints ``yade.timing.stats()``. The
+checkpoint is only read: the run folder is not changed. Exit 2 on bad arguments.
+"""
+import json
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+
+import yaml  # noqa: E402
+
+
+def _args():
+    if len(sys.argv) not in (4, 5):
+        raise ValueError("usage: yade -jN -n -x profile_checkpoint.py RUN_DIR N_STEPS OUT.json [VERLET]")
+    run_dir, steps, out = sys.argv[1], sys.argv[2], sys.argv[3]
+    try:
+        verlet = float(sys.argv[4]) if len(sys.argv) == 5 else None
+    except ValueError:
+        raise ValueError(f"VERLET: a number (m, or negative: a fraction of Rmin), got {sys.argv[4]!r}") from None
+    ckpt = os.path.join(run_dir, ".checkpoint")
+    for name in ("scene.yade.gz", "state.json", "params.yaml"):
+        if not os.path.isfile(os.path.join(ckpt, name)):
+            raise ValueError(f"{run_dir}: no checkpoint ({ckpt}/{name} missing)")
+    if not steps.isdigit() or int(steps) < 1:
+        raise ValueError(f"N_STEPS: a whole number >= 1, got {steps!r}")
+    if os.path.exists(out) and not out.endswith(".json"):
+        raise ValueError(f"{out}: exists and is no .json file")
+    return ckpt, int(steps), out, verlet
+
+
+def main():
+    try:
+        ckpt, n_steps, out, verlet = _args()
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        sys.exit(2)
+    from yade import O, timing, utils
+    from yade.wrapper import Sphere
+    from scene.checkpoint import load_checkpoint
+    from scene.protocol import enter_final_stage, install_twist_quench
+    with open(os.path.join(ckpt, "params.yaml")) as fh:
+        params = yaml.safe_load(fh)
+    state = load_checkpoint(ckpt)
+    stage = state.get("stage", "deposit")
+    if stage == "final":
+        enter_final_stage(params)
+    else:
+        install_twist_quench(params)
+    threads = O.numThreads           # yade -jN
+    n_spheres = sum(1 for b in O.bodies if isinstance(b.shape, Sphere))
+    if verlet is not None:
+        for e in O.engines:
+            if type(e).__name__ == "InsertionSortCollider":
+                e.verletDist = verlet
+    O.run(10, True)                 # the collider's first sort and any lazy setup: not timed
+    O.timingEnabled = True
+    timing.reset()
+    t0, i0 = time.time(), O.iter
+    O.run(n_steps, True)
+    wall = time.time() - t0
+    engines = []
+    for e in O.engines:
+        ns = e.execTime          # ns, accumulated while timingEnabled
+        engines.append({"engine": type(e).__name__, "label": e.label, "wall_s": ns * 1e-9,
+                        "calls": int(e.execCount)})
+    total = sum(e["wall_s"] for e in engines)
+    for e in engines:
+        e["share"] = e["wall_s"] / total if total > 0 else 0.0
+    res = {"checkpoint": os.path.abspath(ckpt), "stage": stage, "steps": int(O.iter - i0),
+           "from_step": int(i0), "threads": int(threads), "n_spheres": n_spheres,
+           "real_interactions": int(sum(1 for i in O.interactions if i.isReal)),
+           "interactions": len(O.interactions),       # real + potential (bounding boxes overlap)
+           "collider": {k: getattr(c, k) for c in O.engines if type(c).__name__ == "InsertionSortCollider"
+                        for k in ("verletDist", "numAction")},
+           "dt": float(O.dt), "wall_s": wall, "steps_per_s": (O.iter - i0) / wall,
+           "particle_steps_per_s": n_spheres * (O.iter - i0) / wall,
+           "engines_wall_s": total, "engines": engines,
+           "unbalanced_force": float(utils.unbalancedForce())}
+    timing.stats()
+    tmp = out + ".part"
+    with open(tmp, "w") as fh:
+        json.dump(res, fh, indent=1)
+    os.replace(tmp, out)
+    print(f"[profile] {res['steps']} steps of stage {stage} at {threads} thread(s): {res['steps_per_s']:.2f} "
+          f"steps/s, {res['particle_steps_per_s']:.3g} particle-steps/s; " + ", ".join(
+              f"{e['label'] or e['engine']} {100 * e['share']:.0f} %" for e in engines if e["share"] >= 0.01),
+          flush=True)
+
+
+main()
+sys.exit(0)
