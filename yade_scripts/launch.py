@@ -76,7 +76,7 @@ def _number(text):
     return value
 
 
-def _whole(minimum):
+def _whole(minimum, maximum=None):
     def conv(text):
         try:
             value = _number(text)
@@ -86,6 +86,8 @@ def _whole(minimum):
             raise argparse.ArgumentTypeError(f"{text!r} is not a whole number")
         if value < minimum:
             raise argparse.ArgumentTypeError(f"{text!r} is below {minimum}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"{text!r} is above {maximum}")
         return int(value)
     conv.__name__ = "whole number"
     return conv
@@ -187,6 +189,11 @@ def _run_parser(command):
     ap.add_argument("--params", metavar="FILE", help="an extra params YAML layer (keys of base.yaml)")
     ap.add_argument("--yade", default=os.environ.get("YADE", "yade"), metavar="EXE",
                     help="the yade executable (default $YADE or yade)")
+    ap.add_argument("--threads", type=_whole(1, 64), default=1, metavar="N",
+                    help="YADE's OpenMP threads (yade -jN; default 1). Not a param: the physics is the "
+                         "same, only the order of the force sums (so the trajectory's rounding) differs; "
+                         "2 threads ran a paper-size deposit 1.86 x faster on an idle 2-core machine and "
+                         "0.78 x when another job shared the cores (docs/specimen.md)")
     return ap
 
 
@@ -307,7 +314,7 @@ def _run_script(command, argv):
     os.close(fd)
     try:
         P.dump(params, resolved)
-        cmd = [a.yade, "-n", "-x", script, resolved, out]
+        cmd = [a.yade, f"-j{a.threads}", "-n", "-x", script, resolved, out]
         print("running: " + " ".join(cmd), file=sys.stderr, flush=True)
         return _run_child(cmd, lambda: _kept_single(out, stamp))
     finally:
@@ -353,6 +360,9 @@ def _batch(argv):
     ap.add_argument("table", help="the .table file (e.g. params/batch/specimens_smoke.table)")
     ap.add_argument("--jobs", type=_whole(1), default=2, metavar="N",
                     help="jobs run at the same time, one core each (default 2)")
+    ap.add_argument("--job-threads", type=_whole(1, 64), default=1, metavar="N",
+                    help="YADE's OpenMP threads per job (yade-batch --job-threads; default 1): --jobs 1 "
+                         "--job-threads 2 runs one job on both cores of this machine")
     ap.add_argument("--yade-batch", default="yade-batch", metavar="EXE",
                     help="the yade-batch executable (default yade-batch)")
     a = ap.parse_args(argv)
@@ -392,7 +402,7 @@ def _batch(argv):
         _fail(str(exc))
     # --log: yade-batch would put the job logs next to the script (yade_scripts/); keep them with the runs.
     # ($ would expand to the script's full path, so the script's base name is written out.)
-    cmd = [a.yade_batch, "--disable-pynotify", f"-j{a.jobs}",
+    cmd = [a.yade_batch, "--disable-pynotify", f"-j{a.jobs * a.job_threads}", f"--job-threads={a.job_threads}",
            "--log", os.path.join(folder, f"{command}.py.@.log"), path, script]
     print(f"running {len(rows)} jobs of {command}.py, logs and run folders in "
           f"{os.path.relpath(folder)}: " + " ".join(cmd), file=sys.stderr, flush=True)

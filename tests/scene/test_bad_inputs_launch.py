@@ -22,7 +22,7 @@ from conftest import LAUNCH, ROOT, SYSTEM_PYTHON
 FAKE_YADE = r'''#!/usr/bin/python3
 import json, os, sys, time
 argv = sys.argv[1:]
-params = open(argv[3]).read() if len(argv) > 3 and os.path.isfile(argv[3]) else None
+params = open(argv[-2]).read() if len(argv) > 2 and argv[-2].endswith(".yaml") and os.path.isfile(argv[-2]) else None
 with open(os.environ["FAKE_LOG"], "a") as fh:
     fh.write(json.dumps({"argv": argv, "params": params, "pid": os.getpid(),
                          "sigint_ignored": __import__("signal").getsignal(2) == __import__("signal").SIG_IGN}) + "\n")
@@ -403,6 +403,30 @@ def test_bad_jobs_option_is_one_line(env, jobs):
     tree, run = env
     name = table_case(tree, "# script: specimen\ndescription sample profile\nfine 'sample1' 'smoke'\n")
     check_refused(tree, run, ["batch", name, "--jobs", jobs], "--jobs")
+
+
+def test_threads_reach_yade_and_yade_batch(env):
+    """--threads N is yade -jN (1 by default); batch --job-threads N gives yade-batch N threads per
+    job and N x --jobs cores in all. Not a param: the resolved params are the same either way."""
+    tree, run = env
+    one = run(*SPECIMEN, "--out", "a")
+    two = run(*SPECIMEN, "--out", "b", "--threads", "2")
+    assert one.returncode == 0 and two.returncode == 0, two.stderr
+    assert one.calls[-1]["argv"][:3] == ["-j1", "-n", "-x"] and two.calls[-1]["argv"][:3] == ["-j2", "-n", "-x"]
+    assert one.calls[-1]["params"] == two.calls[-1]["params"] is not None
+    name = table_case(tree, "# script: specimen\ndescription sample profile\nfine 'sample1' 'smoke'\n")
+    res = run("batch", name, "--jobs", "1", "--job-threads", "2")
+    assert res.returncode in (0, 1), res.stderr
+    argv = res.calls[-1]["argv"]
+    assert "-j2" in argv and "--job-threads=2" in argv
+
+
+@pytest.mark.parametrize("threads", ["0", "1.5", "two", "65"])
+def test_bad_thread_options_are_one_line(env, threads):
+    tree, run = env
+    check_refused(tree, run, SPECIMEN + ["--out", "run", "--threads", threads], "--threads")
+    name = table_case(tree, "# script: specimen\ndescription sample profile\nfine 'sample1' 'smoke'\n")
+    check_refused(tree, run, ["batch", name, "--job-threads", threads], "--job-threads")
 
 
 def test_shipped_tables_pass_the_batch_checks():
