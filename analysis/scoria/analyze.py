@@ -18,6 +18,7 @@ import sys
 import numpy as np
 
 from . import contacts as ct
+from . import depth
 from .domain import Box, cube
 from .errors import ScoriaInputError
 from .gsd import gsd_check
@@ -193,6 +194,12 @@ def analyze(packing, cmc, n_points=10_000_000, seed=0, progress=True, sensitivit
     res.update({rename.get(k, k): v for k, v in co.items()})
     res["coordination_all"] = {k: v for k, v in ct.coordination(
         packing.n_spheres, packing.contacts, packing.wall_contacts).items() if k != "distribution"}
+    res["rattler_fraction_all"] = res["coordination_all"].get("rattler_fraction")
+    # depth: profiles over the whole cross-section, the lower half, the floor's share of the weight
+    res["porosity_profile"] = depth.porosity_profile(packing)
+    res["coordination_profile"] = depth.coordination_profile(packing)
+    res["porosity_lower_half"] = depth.lower_half_porosity(packing)
+    res["floor_load_fraction"] = depth.floor_load_fraction(packing)
     # contact orientation: contacts whose contact point is in the cmc
     cin = cmc.contains(packing.contacts.point)
     normals = packing.contacts.normal[cin]

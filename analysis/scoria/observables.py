@@ -23,6 +23,11 @@ SCALARS = {
     # all spheres of the specimen, not only the cmc: analysis JSON coordination_all.coordination_number
     "coordination_number_all": ("1", None),
     "fabric_anisotropy": ("1", None),
+    "rattler_fraction": ("1", None),          # spheres of the cmc with < 2 sphere contacts
+    "rattler_fraction_all": ("1", None),      # the same over all spheres
+    # scoria.depth: exact for the packing, so their uncertainty is the seed scatter
+    "porosity_lower_half": ("1", None),
+    "floor_load_fraction": ("1", None),       # floor's normal forces / grains' weight (Janssen)
     "psd_mean_over_dmax": ("1", None),
     "psd_median_over_dmax": ("1", None),
     "cmc_edge_over_dmax": ("1", None),
@@ -43,6 +48,8 @@ CURVES = {
     "homogeneity": ("z_over_dmin", "grains_per_area", "1", "1/m^2"),
     "psd": ("p", "F3V", "m", "1"),
     "intrusion": ("p", "volume_fraction", "m", "1"),
+    "porosity_profile": ("z_over_dmax", "porosity", "1", "1"),
+    "coordination_profile": ("z_over_dmax", "coordination_number", "1", "1"),
 }
 
 OBSERVABLES = tuple(SCALARS) + tuple(CURVES)
@@ -57,6 +64,8 @@ VALUE_RANGES = {
     "angle_of_repose_deg": (0.0, 90.0), "heap_height": (0.0, None), "heap_base_diameter": (0.0, None),
     "Gs": (0.0, None), "gamma_alpha": (0.0, None), "gsd": (0.0, 100.0), "homogeneity": (0.0, None),
     "psd": (0.0, 1.0), "intrusion": (0.0, 1.0),
+    "rattler_fraction": (0.0, 1.0), "rattler_fraction_all": (0.0, 1.0), "porosity_lower_half": (0.0, 1.0),
+    "floor_load_fraction": (0.0, None), "porosity_profile": (0.0, 1.0), "coordination_profile": (0.0, None),
 }
 
 def is_finite_number(v):
