@@ -64,6 +64,18 @@ specimen:
   top_percentile: 10.0       # specimen top = this percentile of the surface heights (Dmax x Dmax columns)
   note: ""                   # how the profile reduces the paper's specimen (printed, in meta.yaml)
 
+preparation:                 # how the specimen is prepared (a model choice; docs/specimen.md "Preparation")
+  # gravity: the loose cloud falls and settles with the study contact law (material.mu_f, the
+  #   effects' mu_r). fill_then_switch: it falls and settles with fill_mu_f / fill_mu_r (grain
+  #   contacts; a wall contact takes the smaller of the wall's and the grain's friction), then
+  #   the study values are switched on and the specimen settles again. Itasca's own example
+  #   "Rolling Resistance Linear Contact Model: Repose Angle" (PFC 7.0 manual) builds its column
+  #   "at rest under gravity in a container" with fric 0.01, rfric 0.0 and an initial porosity
+  #   0.3, before the heaps vary friction and rolling resistance (docs/specimen.md "Preparation").
+  method: gravity
+  fill_mu_f: 0.01            # sliding friction during the fill (fill_then_switch only; Itasca's 0.01)
+  fill_mu_r: 0.0             # rolling-resistance coefficient during the fill (with rolling resistance)
+
 equilibrium:                 # all of: unbalancedForce < max AND Ek / sum(m g Dmin) < max, for N checks
   unbalanced_force_max: 0.01
   kinetic_energy_ratio_max: 1.0e-5

@@ -238,6 +238,9 @@ def test_checkpoint_of_another_command_is_refused(env):
     ("seed=3.5", ["--set seed=3.5", "seed", "whole number"]),
     ("equilibrium.max_steps=2.5", ["equilibrium.max_steps", "whole number"]),
     ("mu_r=8", ["rolling_resistance", "mu_r", "out of range"]),
+    ("preparation.method=ball_distribute", ["preparation.method", "gravity, fill_then_switch"]),
+    ("preparation.fill_mu_f=-0.1", ["preparation.fill_mu_f", "out of range"]),
+    ("preparation.fill_mu_r=2", ["preparation.fill_mu_r", "out of range"]),
 ])
 def test_non_finite_and_non_whole_numbers_are_refused(env, setting, words):
     tree, run = env

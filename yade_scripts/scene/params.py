@@ -75,6 +75,8 @@ RANGES = {
     "specimen.size_scale": (0.0, None, "-", False),
     "specimen.truncate_below_mm": (0.0, None, "mm", False),
     "specimen.top_percentile": (0.0, 100.0, "%", True),
+    "preparation.fill_mu_f": (0.0, 10.0, "-", True),
+    "preparation.fill_mu_r": (0.0, 1.5, "-", True),
     "equilibrium.unbalanced_force_max": (0.0, None, "-", False),
     "equilibrium.kinetic_energy_ratio_max": (0.0, None, "-", False),
     "equilibrium.consecutive_checks": (1, None, "-", True),
@@ -85,6 +87,9 @@ RANGES = {
     "run.progress_interval_s": (0.0, 10.0, "s", False),
     "run.checkpoint_interval_s": (0.0, None, "s", True),
 }
+
+#: specimen preparation methods (scene/protocol.py; docs/specimen.md "Preparation")
+PREPARATION_METHODS = ("gravity", "fill_then_switch")
 
 OPEN_SECTIONS = ("gsd", "effects")     # sections whose keys base.yaml does not list
 
@@ -449,6 +454,10 @@ def validate(params, where=None):
         raise ParamsError(f"{loc('specimen.truncate_below_mm')}: specimen.truncate_below_mm = {cut} "
                           f"removes the whole GSD (Dmax {max(g['sieve_mm'])} mm)")
     _check_geometry(params, loc)
+    method = get(params, "preparation.method", "gravity")
+    if method not in PREPARATION_METHODS:
+        raise ParamsError(f"{loc('preparation.method')}: preparation.method must be one of "
+                          f"{', '.join(PREPARATION_METHODS)}, got {method!r}")
     import effects as eff_mod
     try:
         params["effects"] = eff_mod.validate(params.get("effects") or {})

@@ -26,6 +26,7 @@ import math
 from yade import O, utils
 from yade.wrapper import Sphere
 
+from . import preparation
 from .equilibrium import _settled, run_to_equilibrium
 from .runner import StageRunner
 
@@ -243,6 +244,9 @@ def settle(params, state, ckpt, label="specimen"):
     if state["stage"] in ("deposit", "unload"):
         install_twist_quench(params)
     if state["stage"] == "deposit":
+        fill = preparation.begin_fill(params)        # idempotent: a resumed fill re-applies it
+        if fill:
+            print(f"[{label}] preparation {params['preparation']['method']}: {fill}", flush=True)
         deposit_params = params
         if s <= 1.0:
             # Unscaled: the deposit is already at the real density, where caged fines bounce for
@@ -271,6 +275,13 @@ def settle(params, state, ckpt, label="specimen"):
         state["s_now"] = s
         state["stage"] = ("unload" if per_stage > 0 else "done") if s > 1.0 else "final"
         state["consecutive"] = 0
+        switch = preparation.end_fill(params)
+        if switch:
+            state["preparation_switch"] = switch
+            print(f"[{label}] preparation: {switch}", flush=True)
+            if state["stage"] == "done":    # no later stage settles it: settle at the study values
+                state["deposit_equilibrium"] = run_to_equilibrium(
+                    params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} after the switch")
     if state["stage"] == "unload":
         _unload(params, state, ckpt, label)
     if state["stage"] == "final":

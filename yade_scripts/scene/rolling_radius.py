@@ -82,6 +82,12 @@ def correct_max_roll():
     _last_iter = now
 
 
+def reset():
+    """Make the next correction rewrite every contact (after mu_r changed, scene/preparation.py)."""
+    global _last_iter
+    _last_iter = None
+
+
 def install(O, mu_r, every=DEFAULT_EVERY):
     """Insert the correcting PyRunner right after the InteractionLoop (idempotent); return it."""
     from yade.wrapper import InteractionLoop, PyRunner

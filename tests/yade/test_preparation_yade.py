@@ -1,0 +1,111 @@
+"""Specimen preparation (scene/preparation.py): the contact-law switch of ``fill_then_switch``.
+
+A YADE probe puts a row of three grains (radii 3, 4.5, 6 mm) on a box floor, each touching the
+next, made with the study values (mu_f 0.7, mu_r 0.6), switches the existing contacts to the fill
+values (0.1, 0) and back, and compares every contact's friction and rolling-moment cap with what
+YADE's own Ip2 makes for the same pair when the contact is created afresh under each law (erase
+the interactions, let the collider and Ip2 rebuild them): equal to rounding, in both rolling-radius
+conventions. Then a smoke specimen prepared with ``fill_then_switch`` settles, records the switch
+in meta.yaml, and ends at the study values.
+"""
+import math
+
+import pytest
+import yaml
+
+from conftest import ROOT, launch, need_yade, run_yade_probe
+
+PROBE = r'''
+import json, math, sys
+sys.path.insert(0, ROOT + "/yade_scripts")
+from yade import O, utils
+from yade.wrapper import (CohFrictMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
+    Bo1_Box_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom6D, Ig2_Box_Sphere_ScGeom6D,
+    Ip2_CohFrictMat_CohFrictMat_CohFrictPhys, Law2_ScGeom6D_CohFrictPhys_CohesionMoment,
+    NewtonIntegrator)
+from scene import preparation, rolling_radius
+
+def build(mu_f, mu_r):
+    O.reset()
+    grains = [O.materials.append(CohFrictMat(young=1e7 / r, poisson=1.0, density=1780.0,
+              frictionAngle=math.atan(mu_f), momentRotationLaw=True, etaRoll=mu_r)) for r in (0.003, 0.0045, 0.006)]
+    wall = O.materials.append(CohFrictMat(young=1e10, poisson=1.0, density=1780.0,
+                              frictionAngle=math.atan(0.5), momentRotationLaw=True, etaRoll=mu_r))
+    O.bodies.append(utils.box((0, 0, -0.005), (0.1, 0.1, 0.005), fixed=True, material=wall))
+    ov, x, radii = 1e-5, 0.0, (0.003, 0.0045, 0.006)
+    for k, r in enumerate(radii):      # a row on the floor, each touching the next
+        if k:
+            q = radii[k - 1]
+            x += math.sqrt((q + r - ov) ** 2 - (r - q) ** 2)
+        O.bodies.append(utils.sphere((x, 0, r - ov), r, material=grains[k], fixed=True))
+    O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()]),
+                 InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D(), Ig2_Box_Sphere_ScGeom6D()],
+                                 [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()],
+                                 [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True,
+                                                                            always_use_moment_law=True)]),
+                 NewtonIntegrator(gravity=(0, 0, 0))]
+    O.dt = 1e-7
+
+def contacts():
+    return {f"{i.id1}-{i.id2}": [i.phys.tangensOfFrictionAngle, i.phys.maxRollPl]
+            for i in O.interactions if i.isReal}
+
+def fresh(mu_f, mu_r, pfc):
+    build(mu_f, mu_r)
+    if pfc:
+        rolling_radius.install(O, mu_r)
+    O.run(2, True)
+    return contacts()
+
+out = {}
+for pfc in (False, True):
+    key = "pfc" if pfc else "yade"
+    study, fill = fresh(0.7, 0.6, pfc), fresh(0.1, 0.0, pfc)
+    build(0.7, 0.6)
+    if pfc:
+        rolling_radius.install(O, 0.6)
+    O.run(2, True)
+    n_fill = preparation.set_contact_law(0.1, 0.0)
+    O.run(2, True)                     # the pfc correction runs again: it must keep the fill cap
+    switched_fill = contacts()
+    preparation.set_contact_law(0.7, 0.6)
+    O.run(2, True)
+    out[key] = {"study": study, "fill": fill, "to_fill": switched_fill, "back": contacts(), "n": n_fill,
+                "mats": [m.frictionAngle for m in O.materials]}
+print("PROBE_JSON " + json.dumps(out))
+'''
+
+
+@pytest.mark.yade
+def test_switched_contacts_equal_freshly_made_ones(tmp_path):
+    res = run_yade_probe(tmp_path, f"ROOT = {ROOT!r}\n", PROBE)
+    for key in ("yade", "pfc"):
+        r = res[key]
+        assert len(r["study"]) == 5 and r["n"] == 5           # 2 grain-grain + 3 grain-floor
+        for pair, (tan_f, cap) in r["study"].items():
+            assert r["back"][pair] == pytest.approx([tan_f, cap], rel=1e-12), (key, pair)
+            assert r["to_fill"][pair] == pytest.approx(r["fill"][pair], rel=1e-12, abs=1e-15), (key, pair)
+        # the floor's friction is its own 0.5 against the grains' 0.7 and 0.1: the smaller one
+        floor = [v for p, v in r["study"].items() if p.startswith("0-")]
+        assert all(v[0] == pytest.approx(0.5) for v in floor)
+        assert all(v[0] == pytest.approx(0.1) for p, v in r["to_fill"].items())
+        assert all(v[1] == 0.0 for v in r["to_fill"].values())
+    # the conventions differ for unequal grains (pfc: mu_r R1 R2 / (R1 + R2))
+    assert res["pfc"]["study"]["1-2"][1] == pytest.approx(0.6 * 0.003 * 0.0045 / 0.0075)
+    assert res["yade"]["study"]["1-2"][1] == pytest.approx(0.6 * 0.003)
+
+
+@pytest.mark.yade
+def test_fill_then_switch_specimen_settles_at_the_study_values(tmp_path):
+    need_yade()
+    out = tmp_path / "fill"
+    res = launch("specimen", "--sample", "sample1", "--profile", "smoke", "--out", str(out),
+                 "--set", "preparation.method=fill_then_switch", "--set", "preparation.fill_mu_f=0.1")
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    meta = yaml.safe_load((out / "meta.yaml").read_text())
+    prep = meta["preparation"]
+    assert prep["method"] == "fill_then_switch" and prep["fill_mu_f"] == 0.1
+    assert "switched to the study values mu_f 0.7, mu_r 0.6" in prep["switch"]
+    assert meta["equilibrium"]["met"] is True
+    assert "preparation fill_then_switch: fill with mu_f 0.1, mu_r 0" in res.stdout
+    assert math.isclose(meta["params"]["material"]["mu_f"], 0.7)
