@@ -6,7 +6,8 @@ values (0.1, 0) and back, and compares every contact's friction and rolling-mome
 YADE's own Ip2 makes for the same pair when the contact is created afresh under each law (erase
 the interactions, let the collider and Ip2 rebuild them): equal to rounding, in both rolling-radius
 conventions. Then a smoke specimen prepared with ``fill_then_switch`` settles, records the switch
-in meta.yaml, and ends at the study values.
+in meta.yaml, ends at the study values, and is the denser-contact, unwedged packing the study
+measured (margins in the test).
 """
 import math
 
@@ -109,3 +110,13 @@ def test_fill_then_switch_specimen_settles_at_the_study_values(tmp_path):
     assert meta["equilibrium"]["met"] is True
     assert "preparation fill_then_switch: fill with mu_f 0.1, mu_r 0" in res.stdout
     assert math.isclose(meta["params"]["material"]["mu_f"], 0.7)
+    # Margins over seeds 1-4 (studies/preparation_study.py, docs/specimen.md "Preparation"): with
+    # fill mu_f 0.1 the coordination number (all spheres) was 3.80-4.14 against 2.49-2.60 for
+    # gravity deposition, so 3.2 lies ~4 seed sd inside either; the side walls carried 1.56-1.72 x
+    # the weight (gravity 0.77-2.66), and 60 x when the switch came before the unloading.
+    from scene import packing
+    run = packing.read_run(str(out))
+    assert packing.coordination_number(run) > 3.2
+    loads = packing.wall_loads(run)
+    assert 0.85 < loads["floor"] < 1.2
+    assert sum(v for k, v in loads.items() if k != "floor") < 5.0

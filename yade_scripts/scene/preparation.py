@@ -6,7 +6,8 @@ Methods (``preparation.method``):
 * ``fill_then_switch``: the cloud falls and settles with the fill contact law (grain sliding
   friction ``fill_mu_f``, rolling-resistance coefficient ``fill_mu_r``), then the study values
   (``material.mu_f``, the rolling_resistance effect's ``mu_r``) are switched on, on the materials
-  and on every existing contact, and the specimen settles again (scene/protocol.py). This is how
+  and on every existing contact, once the packing is at the real density (after the unloading,
+  before the final stage), and the specimen settles again (scene/protocol.py). This is how
   PFC users commonly prepare specimens: fill with low friction, then set the study values and
   cycle to equilibrium.
 
@@ -36,6 +37,14 @@ def fill_contact_law(params):
     """(mu_f, mu_r) of the fill of ``fill_then_switch``."""
     prep = params["preparation"]
     return float(prep["fill_mu_f"]), float(prep["fill_mu_r"])
+
+
+def current_mu_f(params, state):
+    """The grains' sliding friction now: the fill's until the switch (``state["preparation_switch"]``),
+    else material.mu_f (wall contacts take min with the wall's, scene/protocol.set_wall_friction)."""
+    if params["preparation"]["method"] == "fill_then_switch" and not state.get("preparation_switch"):
+        return fill_contact_law(params)[0]
+    return float(params["material"]["mu_f"])
 
 
 def set_contact_law(mu_f, mu_r):

@@ -193,7 +193,7 @@ def _unload(params, state, ckpt, label):
         tuple(int(k) for k, v in state.get("walls", {}).items() if v == "floor")
     runner = StageRunner(params, state, ckpt, f"{label} unload")
     while state["s_now"] > 1.0:
-        set_wall_friction(0.0 if release > 0 else params["walls"]["mu"], params["material"]["mu_f"],
+        set_wall_friction(0.0 if release > 0 else params["walls"]["mu"], preparation.current_mu_f(params, state),
                           keep=floor)
         new = max(1.0, state["s_now"] / 2.0)
         rescale_grain_density(new / state["s_now"])
@@ -216,11 +216,24 @@ def _unload(params, state, ckpt, label):
                     f"{runner.steps_per_s():.0f} steps/s, ~{left:.0f} s left (unloading step budget)")
         runner.run(min(release_now, steps_now), progress)      # the release window, exactly
         if release_now < steps_now:
-            set_wall_friction(params["walls"]["mu"], params["material"]["mu_f"])
+            set_wall_friction(params["walls"]["mu"], preparation.current_mu_f(params, state))
             runner.run(steps_now - release_now, progress)
         runner.checkpoint_if_due(f" (density x {new:g})")
     state["consecutive"] = 0
     state["stage"] = "final"
+
+
+def _switch(params, state, label):
+    """fill_then_switch: the study contact law from here on, once the packing is at the real
+    density (before the final stage; after the deposit when no stage follows). Switching before
+    the unloading locked the fill's dense packing against the side walls: on smoke (fill mu_f
+    0.1, 4 seeds) the side walls then carried 60 x the grains' weight after the unloading,
+    against 1.4 x for gravity deposition. Returns the switch description, or None."""
+    if state.get("preparation_switch") or params["preparation"]["method"] != "fill_then_switch":
+        return None
+    state["preparation_switch"] = preparation.end_fill(params)
+    print(f"[{label}] preparation: {state['preparation_switch']}", flush=True)
+    return state["preparation_switch"]
 
 
 def settle(params, state, ckpt, label="specimen"):
@@ -275,16 +288,14 @@ def settle(params, state, ckpt, label="specimen"):
         state["s_now"] = s
         state["stage"] = ("unload" if per_stage > 0 else "done") if s > 1.0 else "final"
         state["consecutive"] = 0
-        switch = preparation.end_fill(params)
-        if switch:
-            state["preparation_switch"] = switch
-            print(f"[{label}] preparation: {switch}", flush=True)
-            if state["stage"] == "done":    # no later stage settles it: settle at the study values
-                state["deposit_equilibrium"] = run_to_equilibrium(
-                    params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} after the switch")
+        if state["stage"] == "done" and _switch(params, state, label):
+            # no later stage settles it: settle at the study values
+            state["deposit_equilibrium"] = run_to_equilibrium(
+                params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} after the switch")
     if state["stage"] == "unload":
         _unload(params, state, ckpt, label)
     if state["stage"] == "final":
+        _switch(params, state, label)
         state["final_stage"] = enter_final_stage(params)
         print(f"[{label}] final settling at the real density: {state['final_stage']}", flush=True)
         state["final_equilibrium"] = run_to_equilibrium(
