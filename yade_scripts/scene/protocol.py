@@ -1,7 +1,9 @@
 """The time-saving protocol of a specimen: deposit, gradual unloading, final settling.
 
 Stages (``settle``; the stage is carried in the checkpointed state, so a resumed run continues
-where it was): deposit -> unload -> final -> done.
+where it was): deposit -> unload -> final -> done (and, before them, scene/preparation.py's own:
+the switch of fill_then_switch comes before the final stage, or in its own after_switch stage
+when no final stage follows).
 
 * deposit: the loose cloud falls and settles to the equilibrium criterion (scene/equilibrium.py),
   with density scaling x s (grain mass and weight x s; dt x sqrt(s)) when numerics.density_scaling
@@ -288,10 +290,13 @@ def settle(params, state, ckpt, label="specimen"):
         state["s_now"] = s
         state["stage"] = ("unload" if per_stage > 0 else "done") if s > 1.0 else "final"
         state["consecutive"] = 0
-        if state["stage"] == "done" and _switch(params, state, label):
-            # no later stage settles it: settle at the study values
-            state["deposit_equilibrium"] = run_to_equilibrium(
-                params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} after the switch")
+        if state["stage"] == "done" and params["preparation"]["method"] == "fill_then_switch":
+            state["stage"] = "after_switch"     # no later stage settles it: a stage of its own
+    if state["stage"] == "after_switch":        # (a resumed run must not skip it)
+        _switch(params, state, label)
+        state["deposit_equilibrium"] = run_to_equilibrium(
+            params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} after the switch")
+        state["stage"] = "done"
     if state["stage"] == "unload":
         _unload(params, state, ckpt, label)
     if state["stage"] == "final":
