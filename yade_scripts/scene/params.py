@@ -29,6 +29,7 @@ import os
 import yaml
 
 from . import gsd as gsd_mod
+from .preparation import METHODS as PREPARATION_METHODS     # the specimen preparation methods
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PARAMS_DIR = os.path.join(ROOT, "params")
@@ -88,8 +89,6 @@ RANGES = {
     "run.checkpoint_interval_s": (0.0, None, "s", True),
 }
 
-#: specimen preparation methods (scene/protocol.py; docs/specimen.md "Preparation")
-PREPARATION_METHODS = ("gravity", "fill_then_switch")
 
 OPEN_SECTIONS = ("gsd", "effects")     # sections whose keys base.yaml does not list
 

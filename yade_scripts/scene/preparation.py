@@ -7,9 +7,9 @@ Methods (``preparation.method``):
   friction ``fill_mu_f``, rolling-resistance coefficient ``fill_mu_r``), then the study values
   (``material.mu_f``, the rolling_resistance effect's ``mu_r``) are switched on, on the materials
   and on every existing contact, once the packing is at the real density (after the unloading,
-  before the final stage), and the specimen settles again (scene/protocol.py). This is how
-  PFC users commonly prepare specimens: fill with low friction, then set the study values and
-  cycle to equilibrium.
+  before the final stage), and the specimen settles again (scene/protocol.py). Itasca's own
+  rolling-resistance repose example builds its column with friction 0.01 and no rolling
+  resistance before the heaps vary both (docs/specimen.md "Preparation").
 
 What a switch changes: every grain material's ``frictionAngle`` = atan(mu_f) and, with a moment
 law, ``etaRoll`` = mu_r on grains and walls (the walls keep their own friction: a wall contact
