@@ -91,12 +91,9 @@ def lower_half_porosity(packing):
 def coordination_profile(packing, height=None):
     """``{"z_over_dmax", "coordination_number", "n_spheres"}`` per slab (centres in the slab)."""
     edges = slab_edges(packing, height)
+    from .contacts import contact_counts
     z = packing.centres[:, 2]
-    counts = np.zeros(packing.n_spheres)
-    ct = packing.contacts
-    if len(ct.id1):
-        np.add.at(counts, ct.id1, 1.0)
-        np.add.at(counts, ct.id2[ct.id2 >= 0], 1.0)
+    counts = contact_counts(packing.n_spheres, packing.contacts)      # sphere-sphere only
     x, zc, n = [], [], []
     for a, b in zip(edges[:-1], edges[1:]):
         sel = (z >= a) & (z < b)

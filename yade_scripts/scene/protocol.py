@@ -231,11 +231,13 @@ def _switch(params, state, label):
     the unloading locked the fill's dense packing against the side walls: on smoke (fill mu_f
     0.1, 4 seeds) the side walls then carried 60 x the grains' weight after the unloading,
     against 1.4 x for gravity deposition. Returns the switch description, or None."""
-    if state.get("preparation_switch") or params["preparation"]["method"] != "fill_then_switch":
+    if state.get("preparation_switch"):
         return None
-    state["preparation_switch"] = preparation.end_fill(params)
-    print(f"[{label}] preparation: {state['preparation_switch']}", flush=True)
-    return state["preparation_switch"]
+    switch = preparation.end_fill(params)        # None unless fill_then_switch
+    if switch:
+        state["preparation_switch"] = switch
+        print(f"[{label}] preparation: {switch}", flush=True)
+    return switch
 
 
 def settle(params, state, ckpt, label="specimen"):
