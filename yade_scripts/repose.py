@@ -8,7 +8,9 @@ runs/<table name>/<description>/). Physics and geometry: scene/cylinder.py, docs
 Stages (progress lines on stdout; a kill resumes from OUT_DIR/.checkpoint when
 run.checkpoint_interval_s > 0):
   fill  grains of the sample's GSD (by mass, after the profile's truncation / size_scale) fall as
-        a loose cloud into the facet cylinder standing on the floor and settle (equilibrium);
+        a loose cloud into the facet cylinder standing on the floor and settle (equilibrium),
+        with the fill contact law of preparation.method fill_then_switch, which is then switched
+        to the study values and the column settles again (scene/preparation.py);
   lift  the cylinder rises at repose.lift_speed until its bottom edge is one Dmax above the
         highest grain;
   heap  the grains run out and the heap comes to rest (the same criterion, within
@@ -26,7 +28,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 
 import numpy as np  # noqa: E402
 from scene import params as P  # noqa: E402
-from scene import cloud, cylinder, gsd, script  # noqa: E402
+from scene import cloud, cylinder, gsd, preparation, script  # noqa: E402
 
 
 def build(params, spec, rep):
@@ -114,8 +116,24 @@ def main():
         print(f"[repose] continuing stage '{state['stage']}'", flush=True)
     try:
         if state["stage"] == "fill":
+            fill = preparation.begin_fill(params)      # idempotent: a resumed fill re-applies it
+            if fill:
+                print(f"[repose] preparation {params['preparation']['method']}: {fill}", flush=True)
             state["fill_equilibrium"] = run_to_equilibrium(params, state["d_min"], state=state,
                                                            checkpoint_dir=ckpt_dir, label="repose fill")
+            state["stage"] = "switch" if params["preparation"]["method"] == "fill_then_switch" else "filled"
+            state["consecutive"] = 0
+        if state["stage"] == "switch":
+            # the study contact law on the filled column, which settles again before the lift
+            # (as the specimen's, scene/preparation.py); a resumed stage re-applies it (idempotent)
+            switch = preparation.end_fill(params)
+            state.setdefault("preparation_switch", switch)
+            print(f"[repose] preparation: {switch}", flush=True)
+            state["switch_equilibrium"] = run_to_equilibrium(params, state["d_min"], state=state,
+                                                             checkpoint_dir=ckpt_dir,
+                                                             label="repose after the switch")
+            state["stage"] = "filled"
+        if state["stage"] == "filled":
             state["fill_top"] = grain_top()
             state["z_cyl0"] = O.bodies[state["cyl_ids"][0]].state.pos[2]
             state["lift_distance"] = state["fill_top"] + state["d_max"]
@@ -163,6 +181,7 @@ def main():
             "stiffness": ({"kn": mat["kn"], "ks": mat["ks"]} if rep["stiffness_model"] == "constant" else
                           {"E_c": mat["E_c"], "kn": "2 E_c R1 R2 / (R1 + R2)", "ks_over_kn": mat["ks"] / mat["kn"]}),
             "fill_equilibrium": state["fill_equilibrium"],
+            "switch_equilibrium": state.get("switch_equilibrium"),
             "lost_grains": {"n": n_lost, "mass_fraction": float(mass_lost / (mass_lost + cylinder.grain_mass())),
                 "rule": f"grains whose centre left the floor square |x|, |y| <= {half:g} m were removed"},
             "at_rest": heap_eq["met"], "rest_criterion": heap_eq["criterion"],

@@ -84,10 +84,6 @@ def main():
                                deposit_steps=state["deposit_steps"],
                                steps_after_deposit=int(O.iter) - state["deposit_steps"])
     meta["deposit_equilibrium"] = state["deposit_equilibrium"]
-    prep = params["preparation"]
-    meta["preparation"] = {"method": prep["method"], "switch": state.get("preparation_switch")}
-    if prep["method"] == "fill_then_switch":
-        meta["preparation"].update(fill_mu_f=prep["fill_mu_f"], fill_mu_r=prep["fill_mu_r"])
     meta["height_rule"] = (f"top = {sp['top_percentile']:g}th percentile of the highest z+r in "
                            f"Dmax x Dmax columns ({state['d_max']:.4g} m)")
     meta["walls"] = {"stiffness": "rigid-wall limit: kn_wall = 2 kn, ks_wall = 2 ks (within "

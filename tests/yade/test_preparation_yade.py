@@ -120,3 +120,21 @@ def test_fill_then_switch_specimen_settles_at_the_study_values(tmp_path):
     loads = packing.wall_loads(run)
     assert 0.85 < loads["floor"] < 1.2
     assert sum(v for k, v in loads.items() if k != "floor") < 5.0
+
+
+@pytest.mark.yade
+def test_fill_then_switch_repose_column_switches_before_the_lift(tmp_path):
+    """The repose test honours the same key: its column fills with the fill law, switches to the
+    study values and settles again before the cylinder is lifted (repose.py)."""
+    need_yade()
+    out = tmp_path / "heap"
+    res = launch("repose", "--sample", "sample1", "--profile", "smoke", "--out", str(out),
+                 "--set", "preparation.method=fill_then_switch", "--set", "preparation.fill_mu_f=0.1",
+                 timeout=400)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    log = res.stdout
+    assert "preparation fill_then_switch: fill with mu_f 0.1, mu_r 0" in log
+    assert log.index("switched to the study values") < log.index("lifting the cylinder")
+    meta = yaml.safe_load((out / "meta.yaml").read_text())
+    assert "switched to the study values mu_f 0.7, mu_r 0.6" in meta["preparation"]["switch"]
+    assert meta["repose"]["switch_equilibrium"]["met"] is True and meta["repose"]["at_rest"] is True

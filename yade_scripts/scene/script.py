@@ -70,4 +70,19 @@ def common_meta(params, spec, state, equilibrium, domain, box, n_spheres):
         "scaling": P.describe_scaling(params),
         "performance": {"particle_steps_per_s": float(n_spheres * O.iter / loop_time),
                         "steps": int(O.iter), "run_wall_time": float(wall_time)},
+        "preparation": preparation_meta(params, state),
     }
+
+
+def preparation_meta(params, state):
+    """meta.yaml ``preparation``: the method, the switch (its log line, None for gravity) and,
+    for fill_then_switch, the fill's contact law.
+
+    >>> preparation_meta({"preparation": {"method": "gravity", "fill_mu_f": 0.01, "fill_mu_r": 0.0}}, {})
+    {'method': 'gravity', 'switch': None}
+    """
+    prep = params["preparation"]
+    out = {"method": prep["method"], "switch": state.get("preparation_switch")}
+    if prep["method"] == "fill_then_switch":
+        out.update(fill_mu_f=prep["fill_mu_f"], fill_mu_r=prep["fill_mu_r"])
+    return out
