@@ -180,7 +180,7 @@ def run_loop(work, profile="smoke", progress=True, **overrides):
         with open(out) as fh:
             diag[name] = json.load(fh)
     top = diag["hidden"]["candidates"][0]
-    fit = f"{top['candidate']}.{top['param']}={top['strength']:.6g}"
+    fit = f"{top['key']}={top['strength']:.6g}"
     if diag["hidden"]["verdict"] != "match":
         # the user adds an effect only on a confident match; otherwise the loop stops here
         summary = {"profile": profile, "config": cfg, "wall_time_s": round(time.time() - t0, 1),

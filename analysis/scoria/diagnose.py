@@ -45,10 +45,13 @@ P(chi^2_J > chi2_base) >= ``P_ACCEPT``. Verdicts:
 >>> res["verdict"], res["candidates"][0]["candidate"]
 ('match', 'A')
 """
-import math
 
 import numpy as np
 from scipy import stats
+
+# the library and the candidates (parsing, matching runs, plan tables) live in scoria.candidates
+from .candidates import (EFFECTS, LIBRARY, PARAM_RANGES, Candidate, neutral_strength,  # noqa: F401
+                         parse_candidate, plan_tables)
 
 P_ACCEPT = 0.01
 DCHI2_DECISIVE = 4.0
@@ -56,45 +59,6 @@ GRID_POINTS = 801
 EXTRAPOLATE = 0.25
 #: Fewer degrees of freedom than this in the pooled seed scatter trigger a warning.
 MIN_SCATTER_DOF = 3
-
-def _effects_library():
-    """The effects' own listing (``launch.py effects --json``, committed as effects_library.json:
-    the analysis side imports nothing from yade_scripts)."""
-    import json
-    import os
-    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "effects_library.json")) as fh:
-        return json.load(fh)
-
-
-EFFECTS = _effects_library()
-
-#: The library of candidate effects diagnose knows, from each effect's DIAGNOSIS
-#: (yade_scripts/effects/<name>.py): effect -> (strength parameter, the strength at which the
-#: effect is absent, or the params key that gives it, default plan strengths). Units: the
-#: parameter's (Pa for cohesion, the others dimensionless).
-LIBRARY = {name: (e["diagnosis"]["strength"], e["diagnosis"]["absent_at"], tuple(e["diagnosis"]["plan"]))
-           for name, e in EFFECTS.items() if e.get("diagnosis")}
-
-#: Ranges of the numeric parameters of the library's effects (their PARAMS "range"): a candidate
-#: strength outside is refused before a plan is written (the launcher would refuse the table row
-#: after the other runs had started).
-PARAM_RANGES = {name: {p: tuple(m["range"]) for p, m in EFFECTS[name]["params"].items() if m.get("range")}
-                for name in LIBRARY}
-
-
-def neutral_strength(effect, param, base_effects, base_params):
-    """Strength of ``effect.param`` at which the baseline is unchanged: the baseline's own value if
-    it has the effect, else the LIBRARY neutral (a number or a dotted params key), else 0."""
-    if effect in base_effects and param in (base_effects[effect] or {}):
-        return float(base_effects[effect][param])
-    neutral = LIBRARY.get(effect, (None, 0.0))[1]
-    if isinstance(neutral, str):
-        node = base_params
-        for part in neutral.split("."):
-            node = node.get(part) if isinstance(node, dict) else None
-        return float(node) if isinstance(node, (int, float)) else 0.0
-    return float(neutral)
-
 
 class ResponseModel:
     """Polynomial response of J observables to one strength, fitted to runs (s, y[J]).
@@ -215,17 +179,26 @@ def _band_terms(lo, hi, var, meas, sigma):
     return _chi2_terms(np.clip(meas, lo, hi), var, meas, sigma)
 
 
-def fit_candidate(model, meas, sigma):
+def fit_candidate(model, meas, sigma, mode="anchored"):
     """Best strength of one candidate: dict with ``strength``, ``strength_sigma``, ``interval``,
-    ``chi2``, ``terms`` (per point), ``at_edge`` (the interval touches the explored range)."""
+    ``chi2``, ``terms`` (per point), ``at_edge`` (the interval touches the explored range).
+
+    ``mode``: "anchored" (the baseline is the strength s0: extrapolate away from it),
+    "unanchored" (a candidate with context, fitted to its own runs: extrapolate both ways, not
+    across zero when every level is >= 0) or "categorical" (judged at its level, s = 1, only)."""
     lo, hi = model.range
     # Allow a modest extrapolation (EXTRAPOLATE x the explored span) beyond the strength farthest
     # from "effect absent", so a truth just past the plan's largest strength is still found.
-    if abs(hi - model.s0) >= abs(lo - model.s0):
+    if mode == "categorical":
+        lo = hi = 1.0
+    elif mode == "unanchored":
+        span = hi - lo
+        lo, hi = (max(lo - EXTRAPOLATE * span, 0.0) if lo >= 0 else lo - EXTRAPOLATE * span), hi + EXTRAPOLATE * span
+    elif abs(hi - model.s0) >= abs(lo - model.s0):
         hi = hi + EXTRAPOLATE * (hi - lo)
     else:
         lo = lo - EXTRAPOLATE * (hi - lo)
-    grid = np.linspace(lo, hi, GRID_POINTS)
+    grid = np.linspace(lo, hi, GRID_POINTS if hi > lo else 1)
     chi = np.array([_band_terms(*model.band(s), meas, sigma).sum() for s in grid])
     # a band can make chi2 flat over a stretch: the best strength is the middle of the minima
     ties = np.flatnonzero(chi <= chi.min() + 1e-9 * max(1.0, chi.min()))
@@ -242,17 +215,17 @@ def fit_candidate(model, meas, sigma):
     pred = np.clip(meas, lo_b, hi_b)         # the band's value nearest to each measurement
     return {"strength": float(best), "interval": [float(grid[left]), float(grid[right])],
             "interval_95": [float(grid[left95]), float(grid[right95])],
-            "at_edge_95": bool(left95 == 0 or right95 == len(grid) - 1),
+            "at_edge_95": bool(len(grid) > 1 and (left95 == 0 or right95 == len(grid) - 1)),
             "extrapolated": bool(best < model.range[0] or best > model.range[1]),
             "disjoint": disjoint,
             "strength_sigma": float(abs(grid[right] - grid[left]) / 2),
-            "at_edge": bool(left == 0 or right == len(grid) - 1),
+            "at_edge": bool(len(grid) > 1 and (left == 0 or right == len(grid) - 1)),
             "chi2": float(chi[k]), "terms": _chi2_terms(pred, var, meas, sigma), "prediction": pred,
             "prediction_var": var}
 
 
 def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observable_of=None,
-                    extra=None):
+                    extra=None, categorical=()):
     """Rank candidate effects by how well each explains the measurements (see module doc).
 
     Parameters
@@ -261,7 +234,9 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
     labels : list of J point labels.
     baseline : array (n_seeds, J), the baseline runs.
     candidates : {name: [(strength, y[J]), ...]} plan runs of each candidate.
-    neutral : {name: s0}, the strength of each candidate at which it equals the baseline.
+    neutral : {name: s0}, the strength of each candidate at which it equals the baseline (None:
+        the baseline is not on the candidate's curve, which is fitted to its own runs).
+    categorical : names of on/off candidates: their runs are at s = 1 (neutral 0), judged there.
     observable_of : list of J observable names (groups points into observables for the
         fixes/worsens lists; default = labels).
     extra : optional (labels_x, baseline_x (n, K), {name: [(s, x[K])]}) of observables the runs
@@ -282,9 +257,14 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
     p_base = p_value(chi2_base, J)
     results = []
     for name, pts in candidates.items():
-        s0 = float(neutral.get(name, 0.0))
-        model = ResponseModel([(s0, y) for y in baseline] + list(pts), s0, b_scatter)
-        fit = fit_candidate(model, meas, sigma)
+        s0 = neutral.get(name, 0.0)
+        if s0 is None:
+            mode = "unanchored"
+            model = ResponseModel(list(pts), min(p[0] for p in pts), b_scatter)
+        else:
+            mode = "categorical" if name in categorical else "anchored"
+            model = ResponseModel([(float(s0), y) for y in baseline] + list(pts), float(s0), b_scatter)
+        fit = fit_candidate(model, meas, sigma, mode)
         fixes, worsens = [], []
         for obs in dict.fromkeys(observable_of):
             idx = [j for j in range(J) if observable_of[j] == obs]
@@ -294,7 +274,7 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
             elif after > before + 1.0:
                 worsens.append(obs)
         p = p_value(fit["chi2"], J - 1)
-        results.append({"candidate": name, "neutral": s0, "model": model, **fit,
+        results.append({"candidate": name, "neutral": s0, "model": model, "mode": mode, **fit,
                         "dof": J - 1, "chi2_per_dof": fit["chi2"] / max(J - 1, 1), "p_value": p,
                         "acceptable": p >= P_ACCEPT,
                         "explained": 1.0 - fit["chi2"] / chi2_base if chi2_base > 0 else 0.0,
@@ -302,7 +282,7 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
                         "response_shape": dict(zip(labels, model.shapes()))})
     results.sort(key=lambda r: r["chi2"])
     out = {"baseline": {"chi2": chi2_base, "dof": J, "chi2_per_dof": chi2_base / J,
-                        "p_value": p_base, "acceptable": p_base >= P_ACCEPT},
+                        "p_value": p_base, "acceptable": p_base >= P_ACCEPT, "terms": b_terms.tolist()},
            "candidates": results, "labels": list(labels), "separating": None,
            "thresholds": {"p_accept": P_ACCEPT, "dchi2_decisive": DCHI2_DECISIVE}}
     good = [r for r in results if r["acceptable"]]
@@ -346,10 +326,12 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
         a = good[0]
         out["verdict"] = "match"
         lo, hi = a["interval_95"]
-        out["message"] = (f"missing effect: {a['candidate']} at strength {a['strength']:.4g} ± "
-                          f"{a['strength_sigma']:.2g}, 95 % interval [{lo:.4g}, {hi:.4g}]"
-                          + (" (reaches the edge of the searched range: a bound, not an estimate)"
-                             if a["at_edge_95"] else "")
+        where = ("" if a["mode"] == "categorical" else
+                 f" at strength {a['strength']:.4g} ± {a['strength_sigma']:.2g}, 95 % interval [{lo:.4g}, {hi:.4g}]"
+                 + (" (reaches the edge of the searched range: a bound, not an estimate)"
+                    if a["at_edge_95"] else ""))
+        what = "missing effect" if a["candidate"].split(".", 1)[0] in EFFECTS else "model change"
+        out["message"] = (f"{what}: {a['candidate']}{where}"
                           + f" (chi2/dof {chi2_base / J:.3g} -> {a['chi2_per_dof']:.3g}, "
                           f"p = {a['p_value']:.2g})")
     return out
@@ -369,8 +351,9 @@ def _separating(a, b, labels, sigma, extra, neutral):
             scat = xbase.std(axis=0, ddof=1) if len(xbase) >= 2 else np.ones(xbase.shape[1])
             preds = []
             for r in (a, b):
-                s0 = float(neutral.get(r["candidate"], 0.0))
-                m = ResponseModel([(s0, y) for y in xbase] + list(xcands[r["candidate"]]), s0, scat)
+                s0, pts = neutral.get(r["candidate"], 0.0), list(xcands[r["candidate"]])
+                m = (ResponseModel(pts, min(p[0] for p in pts), scat) if s0 is None else
+                     ResponseModel([(float(s0), y) for y in xbase] + pts, float(s0), scat))
                 preds.append(m.predict(r["strength"]))
             dx = np.abs(preds[0][0] - preds[1][0]) / np.sqrt(np.maximum(
                 m.scatter ** 2 + preds[0][1] + preds[1][1], 1e-300))
@@ -395,32 +378,6 @@ def as_json(result):
 # ---------------------------------------------------------------- from run folders
 
 
-def _effect_diff(effects, base):
-    """What a plan run changes relative to the baseline effects: ``(candidate, strength)`` or None.
-
-    A run that adds effect E (absent from the baseline) is candidate ``E`` with strength its
-    LIBRARY parameter (or its only parameter); a run that changes one parameter P of a baseline
-    effect E is candidate ``E`` (strength = the new value; the neutral strength is the baseline's).
-    """
-    added = [e for e in effects if e not in base]
-    removed = [e for e in base if e not in effects]
-    changed = [(e, p) for e in effects if e in base for p in (effects[e] or {})
-               if (effects[e] or {}).get(p) != (base[e] or {}).get(p)]
-    if removed or len(added) + len(changed) != 1:
-        return None
-    if added:
-        name = added[0]
-        params = effects[name] or {}
-        param = LIBRARY.get(name, (None,))[0]
-        if param not in params:
-            if len(params) != 1:
-                return None
-            param = next(iter(params))
-        return name, param, float(params[param])
-    name, param = changed[0]
-    return name, param, float(effects[name][param])
-
-
 def _rows(runs):
     """Runs as replicates: row i holds the i-th run (by seed) of every (test, sample) group."""
     from .runs import group_by_test
@@ -431,11 +388,12 @@ def _rows(runs):
 
 
 def _vector(observables, row):
-    """Measured and simulated point vectors of one replicate (a list of runs, one per group)."""
+    """Measured and simulated point vectors of one replicate (a list of runs, one per group):
+    ``(sim, meas, sigma, labels, observable names, (test, sample) per point)``."""
     from .compare import simulated_points
     from .runs import group_by_test
     groups = group_by_test(row)
-    sim, meas, sigma, labels, names = [], [], [], [], []
+    sim, meas, sigma, labels, names, where = [], [], [], [], [], []
     from .observables import key_label, observable_key
     for obs in observables:
         pts = simulated_points(obs, groups.get((obs["test"], obs["sample"])))
@@ -450,7 +408,8 @@ def _vector(observables, row):
         else:
             labels.extend(f"{lab} at {v:g} {obs.get('x_units', '')}".rstrip() for v in pts["x"])
         names.extend([lab] * len(pts["sim"]))
-    return np.array(sim), np.array(meas), np.array(sigma), labels, names
+        where.extend([(obs["test"], obs["sample"])] * len(pts["sim"]))
+    return np.array(sim), np.array(meas), np.array(sigma), labels, names, where
 
 
 def _extra_vector(row, measured):
@@ -466,39 +425,83 @@ def _extra_vector(row, measured):
     return labels, np.array(values, float)
 
 
-def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
-    """:func:`diagnose_arrays` on run folders (as loaded by :func:`scoria.runs.load_all`).
-
-    The baseline runs must share one effect set; each plan run must differ from it by one
-    effect (added) or one parameter (changed); plan runs identical to the baseline join it.
-    ``candidates`` (a set of effect names) restricts the candidates. Other runs go to ``ignored``.
-    """
+def _baseline_of(baseline_runs):
+    """{(test, sample): one baseline run}, after checking that the baseline is one model: the
+    same effects everywhere and the same model settings within each test and sample."""
+    from .candidates import model_diff
     from .errors import ScoriaInputError
+    from .runs import group_by_test
     import json
     sets = {json.dumps(r["effects"], sort_keys=True) for r in baseline_runs}
     if len(sets) != 1:
         raise ScoriaInputError("--baseline: the runs have different effects: " + "; ".join(sorted(sets)))
+    first = {}
+    for key, group in group_by_test(baseline_runs).items():
+        first[key] = group[0]
+        for r in group[1:]:
+            d = model_diff(r, group[0])
+            if d:
+                k = next(iter(d))
+                raise ScoriaInputError(f"--baseline: {r['dir']} and {group[0]['dir']} are different "
+                                       f"models ({k}: {d[k]!r} vs {model_diff(group[0], r)[k]!r})")
+    return first
+
+
+def _evidence(point_groups, base_terms, terms):
+    """Per (test, sample): the chi^2 of the baseline and of the candidate there, and which test
+    carried the evidence (the largest drop of chi^2)."""
+    rows = {}
+    for g, b, c in zip(point_groups, base_terms, terms):
+        row = rows.setdefault(g, {"test": g[0], "sample": g[1], "points": 0, "chi2_baseline": 0.0,
+                                  "chi2_candidate": 0.0})
+        row["points"] += 1
+        row["chi2_baseline"] += float(b)
+        row["chi2_candidate"] += float(c)
+    out = sorted(rows.values(), key=lambda r: r["chi2_candidate"] - r["chi2_baseline"])
+    for r in out:
+        r["delta_chi2"] = r["chi2_baseline"] - r["chi2_candidate"]
+    return out
+
+
+def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
+    """:func:`diagnose_arrays` on run folders (as loaded by :func:`scoria.runs.load_all`).
+
+    The baseline runs must be one model (:func:`_baseline_of`); each plan run belongs to the
+    candidate its model differs by (:func:`scoria.candidates.candidate_of`); plan runs with the
+    baseline's model join it. ``candidates``: list of :class:`scoria.candidates.Candidate`
+    (default: the library's effects the baseline lacks). Runs of no candidate go to ``ignored``.
+    Every test and sample measured counts in one chi^2; each candidate's ``evidence`` says how
+    much each (test, sample) contributed, ``carried_by`` the one that contributed most.
+    """
+    from .candidates import candidate_of, default_candidates, model_diff, neutral_of
+    from .errors import ScoriaInputError
+    base_of = _baseline_of(baseline_runs)
     base_fx = baseline_runs[0]["effects"]
-    base_key = json.dumps(base_fx, sort_keys=True)
+    cand_list = list(candidates) if candidates is not None else default_candidates(base_fx)
     known = {r["dir"] for r in baseline_runs}
-    baseline_runs = list(baseline_runs) + [r for r in plan_runs if r["dir"] not in known
-                                           and json.dumps(r["effects"], sort_keys=True) == base_key]
-    plan_runs = [r for r in plan_runs if json.dumps(r["effects"], sort_keys=True) != base_key]
-    brows = _rows(baseline_runs)
-    bvecs = [_vector(observables, row) for row in brows]
-    _, meas, sigma, labels, names = bvecs[0]
-    if not labels:
-        raise ScoriaInputError("the baseline runs produce none of the measured observables")
-    by_level, ignored, neutral = {}, [], {}
+    baseline_runs = list(baseline_runs)
+    by_level, ignored, neutral, of_name = {}, [], {}, {c.name: c for c in cand_list}
     for r in plan_runs:
-        d = _effect_diff(r["effects"], base_fx)
-        if d is None or (candidates is not None and d[0] not in candidates):
+        if r["dir"] in known:
+            continue
+        base = base_of.get((r["kind"], r["sample"]))
+        diff = model_diff(r, base) if base is not None else None
+        if diff == {}:
+            baseline_runs.append(r)
+            continue
+        hit = candidate_of(diff, cand_list, base_fx) if diff else None
+        if hit is None:
             ignored.append(r["id"])
             continue
-        name, param, s = d
-        by_level.setdefault(name, {}).setdefault(s, []).append(r)
-        neutral[name] = neutral_strength(name, param, base_fx, baseline_runs[0]["params"])
-        neutral.setdefault(name + ".param", param)
+        c, s = hit
+        by_level.setdefault(c.name, {}).setdefault(s, []).append(r)
+        neutral[c.name] = neutral_of(c, base)
+    brows = _rows(baseline_runs)
+    bvecs = [_vector(observables, row) for row in brows]
+    _, meas, sigma, labels, names = bvecs[0][:5]
+    point_groups = bvecs[0][5]
+    if not labels:
+        raise ScoriaInputError("the baseline runs produce none of the measured observables")
     cands, xcands = {}, {}
     xlabels, _ = _extra_vector(brows[0], set(labels))
     for name, levels in by_level.items():
@@ -508,111 +511,32 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
                 v = _vector(observables, row)
                 if v[3] != labels:
                     raise ScoriaInputError(f"plan runs of {name} at {s:g} do not produce the same "
-                                           f"observables as the baseline: {', '.join(r['id'] for r in row)}")
+                                           f"observables as the baseline (every measured test and "
+                                           f"sample needs its runs): {', '.join(r['id'] for r in row)}")
                 pts.append((s, v[0]))
                 xl, xv = _extra_vector(row, set(labels))
                 if xl == xlabels:
                     xpts.append((s, xv))
+        if neutral[name] is None and len(levels) < 2:
+            raise ScoriaInputError(f"candidate {name}: its curve is fitted to its own runs (it has context) "
+                                   f"and they are at one level only ({next(iter(levels)):g}): run two or more")
         cands[name] = pts
         xcands[name] = xpts
     xbase = [(_extra_vector(row, set(labels))) for row in brows]
     xbase = np.array([v for lab, v in xbase if lab == xlabels]) if xlabels else np.zeros((len(brows), 0))
-    result = diagnose_arrays(meas, sigma, labels, np.array([v[0] for v in bvecs]), cands,
-                             {k: v for k, v in neutral.items() if not k.endswith(".param")},
+    result = diagnose_arrays(meas, sigma, labels, np.array([v[0] for v in bvecs]), cands, neutral,
                              observable_of=names,
-                             extra=(xlabels, xbase, xcands) if xlabels and len(xbase) else None)
+                             extra=(xlabels, xbase, xcands) if xlabels and len(xbase) else None,
+                             categorical={n for n in cands if of_name[n].kind == "categorical"})
     for r in result["candidates"]:
-        r["param"] = neutral.get(r["candidate"] + ".param")
+        c = of_name[r["candidate"]]
+        r.update(key=c.key, param=c.key.split(".", 1)[1] if c.kind == "effect" else c.key,
+                 kind=c.kind, context=c.context,
+                 level=c.levels[0] if c.kind == "categorical" else None,
+                 evidence=_evidence(point_groups, result["baseline"]["terms"], r["terms"]))
+        top = max(r["evidence"], key=lambda e: e["delta_chi2"])
+        r["carried_by"] = f"{top['test']} {top['sample']}" if top["delta_chi2"] > 0 else None
     result["ignored"] = ignored
     result["baseline_effects"] = base_fx
     result["n_simulations"] = len(baseline_runs) + sum(len(rs) for lv in by_level.values() for rs in lv.values())
     return result
-
-
-# ---------------------------------------------------------------- the plan (yade-batch tables)
-
-
-def parse_candidate(text):
-    """``NAME`` or ``NAME.PARAM=v1,v2[,...]`` -> (name, param, [strengths]) (LIBRARY defaults).
-
-    >>> parse_candidate("cohesion.strength=300,600")
-    ('cohesion', 'strength', [300.0, 600.0])
-    """
-    from .errors import ScoriaInputError
-    import re
-    head, eq, vals = text.partition("=")
-    name, _, param = head.partition(".")
-    if not re.fullmatch(r"[A-Za-z_]\w*", name) or (param and not re.fullmatch(r"[A-Za-z_]\w*", param)):
-        raise ScoriaInputError(f"--candidate {text}: expected NAME or NAME.PARAM=v1,v2 with plain "
-                               "names (letters, digits, _)")
-    lib = LIBRARY.get(name)
-    if not param:
-        if lib is None:
-            raise ScoriaInputError(f"--candidate {text}: '{name}' is not in the library "
-                                   f"({', '.join(LIBRARY)}); give NAME.PARAM=v1,v2")
-        param = lib[0]
-    known = PARAM_RANGES.get(name)
-    if known is not None and param not in known:
-        raise ScoriaInputError(f"--candidate {text}: '{param}' is not a numeric parameter of {name} "
-                               f"(known: {', '.join(known)})")
-    if eq:
-        try:
-            strengths = [float(v) for v in vals.split(",") if v.strip()]
-        except ValueError:
-            raise ScoriaInputError(f"--candidate {text}: strengths must be numbers, e.g. {name}.{param}=1,2")
-        if not all(math.isfinite(v) for v in strengths):
-            raise ScoriaInputError(f"--candidate {text}: strengths must be finite numbers (no nan, inf)")
-    elif lib is not None and param == lib[0]:
-        strengths = [float(v) for v in lib[2]]
-    else:
-        raise ScoriaInputError(f"--candidate {text}: give the strengths, e.g. {name}.{param}=1,2")
-    if len(strengths) < 2:
-        raise ScoriaInputError(f"--candidate {text}: at least two strengths are needed for a fingerprint")
-    if known is not None:
-        lo, hi = known[param]
-        bad = [v for v in strengths if not lo <= v <= hi]
-        if bad:
-            raise ScoriaInputError(f"--candidate {text}: {name}.{param} = {bad[0]:g} is outside the "
-                                   f"effect's range [{lo:g}, {hi:g}]")
-    if len(set(strengths)) < 2:
-        raise ScoriaInputError(f"--candidate {text}: the strengths must differ (a fingerprint needs two)")
-    return name, param, strengths
-
-
-def plan_tables(observables, baseline_runs, candidates, seeds=None):
-    """Rows of the yade-batch tables a diagnosis needs: {test: table text}.
-
-    Every (test, sample) that is measured and has a baseline run gets: the baseline at each seed,
-    and each candidate at each strength at each seed (the baseline's seeds, so that differences
-    are paired: same initial cloud). Returns ``({test: text}, n_simulations)``.
-    """
-    from .runs import group_by_test
-    from .errors import ScoriaInputError
-    groups = group_by_test(baseline_runs)
-    needed = sorted({(o["test"], o["sample"]) for o in observables if (o["test"], o["sample"]) in groups})
-    if not needed:
-        raise ScoriaInputError("--baseline: no baseline run has the test and sample of any measurement")
-    cols = sorted({f"{n}.{p}" for n, p, _ in candidates})
-    tables, total = {}, 0
-    for test in sorted({t for t, _ in needed}):
-        lines = [f"# script: {test}",
-                 "# scoria diagnose --plan: baseline + each candidate effect at each strength and seed",
-                 "description sample profile seed " + " ".join(cols)]
-        for t, sample in needed:
-            if t != test:
-                continue
-            g = groups[(t, sample)]
-            profile = g[0]["profile"]
-            use = seeds or sorted({r["seed"] for r in g if r["seed"] is not None}) or [1]
-            for seed in use:
-                lines.append(f"baseline-{sample}-seed{seed} '{sample}' '{profile}' {seed} "
-                             + " ".join("*" for _ in cols))
-                total += 1
-                for name, param, strengths in candidates:
-                    for s in strengths:
-                        vals = [repr(float(s)) if c == f"{name}.{param}" else "*" for c in cols]
-                        lines.append(f"{name}-{s:g}-{sample}-seed{seed} '{sample}' '{profile}' {seed} "
-                                     + " ".join(vals))
-                        total += 1
-        tables[test] = "\n".join(lines) + "\n"
-    return tables, total

@@ -132,12 +132,20 @@ def diagnosis_lines(result):
         edge = (" (edge of the searched range)" if r["at_edge"] else "") + (
             " (extrapolated beyond the plan's strengths)" if r.get("extrapolated") else "") + (
             " (Delta chi2 = 1 set not connected: envelope)" if r.get("disjoint") else "")
+        if r.get("kind") == "categorical":
+            fitted = f"{'(a choice: judged at its level)':>34} {'-':>16}"
+        else:
+            fitted = (f"{r['strength']:>14.4g} ± {r['strength_sigma']:<8.2g}"
+                      f"[{r['interval'][0]:.3g}, {r['interval'][1]:.3g}]{edge} "
+                      + (f"[{r['interval_95'][0]:.3g}, {r['interval_95'][1]:.3g}]"
+                         + (" (edge)" if r.get("at_edge_95") else "") if "interval_95" in r else ""))
         lines.append(f"{r['candidate']:<22} {r['chi2_per_dof']:>13.3g} {r['p_value']:>8.2g} "
-                     f"{100 * r['explained']:>8.0f}% {r['strength']:>14.4g} ± {r['strength_sigma']:<8.2g}"
-                     f"[{r['interval'][0]:.3g}, {r['interval'][1]:.3g}]{edge} "
-                     + (f"[{r['interval_95'][0]:.3g}, {r['interval_95'][1]:.3g}]"
-                        + (" (edge)" if r.get("at_edge_95") else "") if "interval_95" in r else "")
+                     f"{100 * r['explained']:>8.0f}% " + fitted
                      + f"  fixes: {', '.join(r['fixes']) or '-'}; worsens: {', '.join(r['worsens']) or '-'}")
+        if len(r.get("evidence") or []) > 1:
+            lines.append("    evidence by test (chi2 baseline -> candidate): " + "; ".join(
+                f"{e['test']} {e['sample']} {e['chi2_baseline']:.3g} -> {e['chi2_candidate']:.3g}"
+                for e in r["evidence"]) + (f"; carried by {r['carried_by']}" if r.get("carried_by") else ""))
     lines.extend(f"warning: {w}" for w in result.get("warnings", []))
     lines.append(f"verdict: {result['verdict']}: {result['message']}")
     return lines

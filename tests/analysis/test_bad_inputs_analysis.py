@@ -331,7 +331,10 @@ def test_compare_nan_in_analysis_json_refused(tmp_path):
     ("cohesion.strength=-5,100", "outside the effect's range [0, 20000]"),
     ("rolling_resistance.mu_r=0.5,2", "mu_r = 2"),
     ("cohesion.strength=nan,100", "finite"),
-    ("cohesion.strenght=1,2", "not a numeric parameter of cohesion"),
+    ("cohesion.strenght=1,2", "not a parameter of cohesion"),
+    ("rolling_resistance.radius=hexagonal", "not one of yade_min, pfc_effective"),
+    ("material.mu_f=0.4@material.mu_f=0.5", "given twice"),
+    ("material.mu_f=0.4,inf", "not a finite number"),
     ("cohesion.strength=100,100", "must differ"),
     ("../x.y=1,2", "plain names"),
 ])

@@ -1,5 +1,4 @@
 """scoria diagnose on synthetic fingerprints (linear response + seed noise) with a known answer."""
-import os
 
 import numpy as np
 import pytest
@@ -7,7 +6,7 @@ import pytest
 from scoria.diagnose import diagnose_arrays, parse_candidate
 from scoria.measurements import save_measurements
 
-from model_error_fixtures import make_run, run_scoria
+from model_error_fixtures import make_run, plan_rows_resolved, run_scoria
 
 J = 6                         # measured points
 SEED_SD = 0.05                # one run's seed-to-seed scatter of every observable
@@ -109,7 +108,7 @@ def test_quadratic_response_with_three_strengths():
 
 
 def test_parse_candidate_errors():
-    assert parse_candidate("cohesion")[2] == [5000.0, 15000.0]
+    assert parse_candidate("cohesion")[0].levels == [5000.0, 15000.0]
     from scoria.errors import ScoriaInputError
     with pytest.raises(ScoriaInputError, match="at least two"):
         parse_candidate("cohesion.strength=300")
@@ -177,26 +176,15 @@ def test_warns_when_the_seed_scatter_rests_on_too_few_runs():
 
 def test_plan_table_rows_resolve_with_the_launchers_params(tmp_path):
     """Every row of a --plan table is accepted by launch.py batch's resolver (scene/params.py)."""
-    import sys
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    sys.path.insert(0, os.path.join(root, "yade_scripts"))
-    try:
-        from scene import params as P, table
-    except ImportError:
-        pytest.skip("yade_scripts/scene not available")
     base = [make_run(tmp_path / "runs", f"b{s}", values={"porosity": 0.4, "coordination_number": 4.0}, seed=s)
             for s in (1, 2)]
     meas = _meas(tmp_path, 0.41, 3.9)
     res = run_scoria("diagnose", meas, "--baseline", *base, "--plan", str(tmp_path / "plan"))
     assert res.returncode == 0, res.stderr
-    path = str(tmp_path / "plan" / "diagnose_specimen.table")
-    assert table.script_of(path) == "specimen"
     seen = set()
-    for line, row in table.parse_table(path).items():
-        p = P.resolve("specimen", None, None, table_row={k: v for k, v in row.items() if v != "*"},
-                      table_where=f"{path}:{line}")
+    for line, p in plan_rows_resolved(str(tmp_path / "plan" / "diagnose_specimen.table")):
         extra = set(p["effects"]) - {"rolling_resistance"}
-        assert len(extra) <= 1 and p["seed"] == row["seed"]
+        assert len(extra) <= 1 and p["seed"] in (1, 2)
         seen |= extra
     assert seen == {"twisting_resistance", "cohesion", "wall_friction", "clumps"}
 

@@ -41,3 +41,21 @@ def run_scoria(*args, cwd=None):
     finally:
         os.chdir(old)
     return types.SimpleNamespace(returncode=code, stdout=out.getvalue(), stderr=err.getvalue())
+
+
+def plan_rows_resolved(path):
+    """Resolve every row of a ``--plan`` table with the yade side's params resolver
+    (yade_scripts/scene/params.py, pure Python): [(table line, resolved params)]; skips the test
+    when the scene package is not importable."""
+    import sys
+    import pytest
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    sys.path.insert(0, os.path.join(root, "yade_scripts"))
+    try:
+        from scene import params as P, table
+    except ImportError:
+        pytest.skip("yade_scripts/scene not available")
+    assert table.script_of(path) in ("specimen", "repose")
+    return [(line, P.resolve(table.script_of(path), None, None,
+                             table_row={k: v for k, v in row.items() if v != "*"}, table_where=f"{path}:{line}"))
+            for line, row in table.parse_table(path).items()]

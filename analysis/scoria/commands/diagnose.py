@@ -11,7 +11,8 @@ import re
 
 from ..atomic import write_json, write_text
 from ..runs import load_all
-from ..diagnose import LIBRARY, as_json, diagnose_runs, parse_candidate, plan_tables
+from ..candidates import check_candidates, default_candidates, parse_candidate, plan_tables
+from ..diagnose import LIBRARY, as_json, diagnose_runs
 from ..text import diagnosis_lines
 from ..errors import ScoriaInputError
 from ..measurements import load_measurements
@@ -28,8 +29,11 @@ def register(sub):
     p.add_argument("--baseline", nargs="+", required=True, metavar="RUN_DIR", help="runs of the current model")
     p.add_argument("--plan", metavar="DIR", help="write the yade-batch tables of the needed runs into DIR")
     p.add_argument("--plan-name", default="diagnose", help="table name prefix (run folders runs/<name>_<test>/)")
-    p.add_argument("--candidate", action="append", default=[], metavar="NAME[.PARAM=v1,v2]",
-                   help=f"candidate effect (repeatable; default: the library {', '.join(LIBRARY)} minus the baseline's)")
+    p.add_argument("--candidate", action="append", default=[], metavar="NAME[.PARAM=v1,v2] | KEY=v1,v2[@KEY=V]",
+                   help="candidate model change (repeatable): a library effect (NAME, NAME.PARAM=v1,v2), any "
+                        "numeric params key (material.mu_f=0.4,0.55), a choice (preparation.method="
+                        "fill_then_switch), with context @KEY=VALUE (scoria.candidates); default: the "
+                        f"library {', '.join(LIBRARY)} minus the baseline's effects")
     p.add_argument("--seeds", type=seed_list, metavar="S1,S2,...",
                    help="comma-separated seeds (whole numbers >= 0) for the plan (default: the baseline's)")
     p.add_argument("--runs", nargs="*", default=[], metavar="RUN_DIR", help="the plan's runs (collect)")
@@ -42,9 +46,14 @@ def register(sub):
 
 
 def _candidates(args, base_effects):
-    if args.candidate:
-        return [parse_candidate(c) for c in args.candidate]
-    return [parse_candidate(n) for n in LIBRARY if n not in base_effects]
+    if not args.candidate:
+        return default_candidates(base_effects)
+    out = [c for text in args.candidate for c in parse_candidate(text)]
+    names = [c.name for c in out]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise ScoriaInputError(f"--candidate {twice[0]}: given twice")
+    return out
 
 
 def _check_outputs(args, inputs):
@@ -69,6 +78,7 @@ def run(args):
     obs = load_measurements(args.measurements)
     baseline = load_all(args.baseline)
     cands = _candidates(args, baseline[0]["effects"])
+    check_candidates(cands, baseline)
     if args.plan:
         tables, total = plan_tables(obs, baseline, cands, args.seeds)
         for test, text in tables.items():
@@ -76,7 +86,8 @@ def run(args):
             write_text(path, text)
             print(f"wrote {path}: run it with ./run_all.sh batch {path}")
         print(f"the diagnosis costs {total} simulations ({len(cands)} candidates: "
-              + ", ".join(f"{n}.{p} at {', '.join(f'{s:g}' for s in st)}" for n, p, st in cands) + ")")
+              + ", ".join(c.name if c.kind == "categorical" else
+                          f"{c.name} at {', '.join(f'{s:g}' for s in c.levels)}" for c in cands) + ")")
         return 0
     dirs = list(args.runs)
     for root in args.runs_from:
@@ -87,8 +98,7 @@ def run(args):
     if not dirs:
         raise ScoriaInputError("give --plan DIR to write the runs needed, or --runs/--runs-from to collect them")
     plan = load_all(dirs)
-    wanted = {n for n, _, _ in cands}
-    result = diagnose_runs(obs, baseline, plan, candidates=wanted if args.candidate else None)
+    result = diagnose_runs(obs, baseline, plan, candidates=cands)
     for line in diagnosis_lines(result):
         print(line)
     if result["ignored"]:

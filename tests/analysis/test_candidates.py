@@ -1,0 +1,229 @@
+"""Model choices as candidates (scoria.candidates): params keys, categorical choices, context, and
+one diagnosis across the specimen and the repose test, on synthetic run folders with a known answer."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+from scoria.candidates import candidate_of, model_diff, parse_candidate
+from scoria.errors import ScoriaInputError
+from scoria.measurements import save_measurements
+
+from model_error_fixtures import make_run, plan_rows_resolved, run_scoria
+
+PARAMS = {"material": {"Gs": 1.78, "mu_f": 0.7}, "walls": {"mu": 0.7},
+          "preparation": {"method": "gravity", "fill_mu_f": 0.01, "fill_mu_r": 0.0}}
+
+
+def _params(**over):
+    """PARAMS with dotted overrides, e.g. _params(**{"material.mu_f": 0.4})."""
+    p = json.loads(json.dumps(PARAMS))
+    for key, v in over.items():
+        sec, k = key.split(".")
+        p[sec][k] = v
+    return p
+
+
+def _meas(tmp_path, entries):
+    path = str(tmp_path / "meas.yaml")
+    save_measurements(path, [{"units": "1", "kind": "synthetic", "source": "t", **e} for e in entries])
+    return path
+
+
+def _spec(name, value, sigma, test="specimen", units="1"):
+    return {"test": test, "sample": "sample1", "name": name, "value": value, "sigma": sigma, "units": units}
+
+
+def test_diff_matches_a_run_to_its_candidate():
+    base = {"params": PARAMS, "profile": "smoke", "effects": {"rolling_resistance": {"mu_r": 0.6}}}
+    fill = dict(base, params=_params(**{"preparation.method": "fill_then_switch", "preparation.fill_mu_f": 0.1}))
+    assert model_diff(fill, base) == {"preparation.fill_mu_f": 0.1, "preparation.method": "fill_then_switch"}
+    cands = (parse_candidate("preparation.method=fill_then_switch")
+             + parse_candidate("preparation.fill_mu_f=0.1,0.3@preparation.method=fill_then_switch"))
+    # the run sets the method AND the fill friction: it is the context candidate's, at 0.1
+    c, s = candidate_of(model_diff(fill, base), cands, base["effects"])
+    assert (c.name, s) == ("preparation.fill_mu_f@preparation.method=fill_then_switch", 0.1)
+    only_method = dict(base, params=_params(**{"preparation.method": "fill_then_switch"}))
+    c, s = candidate_of(model_diff(only_method, base), cands, base["effects"])
+    assert (c.kind, s) == ("categorical", 1.0)
+    # a run that changes two things no candidate names belongs to none
+    two = dict(base, params=_params(**{"material.mu_f": 0.4, "walls.mu": 0.3}))
+    assert candidate_of(model_diff(two, base), parse_candidate("material.mu_f=0.4,0.55"), base["effects"]) is None
+    # an effect the baseline lacks may bring its other parameters' defaults along
+    twist = dict(base, effects={**base["effects"], "twisting_resistance": {"eta_twist": 0.25, "alpha_ktw": 2.0}})
+    c, s = candidate_of(model_diff(twist, base), parse_candidate("twisting_resistance"), base["effects"])
+    assert (c.name, s) == ("twisting_resistance", 0.25)
+
+
+def test_params_key_candidate_plan_and_collect(tmp_path):
+    """material.mu_f as a candidate: the plan varies the key, collect fits its strength."""
+    rng = np.random.default_rng(5)
+
+    def run(name, mu_f, seed):       # a lower friction packs denser: porosity down, contacts up
+        d = 0.7 - mu_f
+        return make_run(tmp_path / "runs", name, seed=seed, params=_params(**{"material.mu_f": mu_f}),
+                        values={"porosity": 0.45 - 0.1 * d + rng.normal(0, 0.002),
+                                "coordination_number": 3.1 + 2.0 * d + rng.normal(0, 0.02)})
+    baseline = [run(f"b{s}", 0.7, s) for s in (1, 2, 3, 4)]
+    meas = _meas(tmp_path, [_spec("porosity", 0.45 - 0.1 * 0.2, 0.004),
+                            _spec("coordination_number", 3.1 + 2.0 * 0.2, 0.04)])
+    res = run_scoria("diagnose", meas, "--baseline", *baseline, "--plan", str(tmp_path / "plan"),
+                     "--candidate", "material.mu_f=0.4,0.55", "--candidate", "preparation.method=fill_then_switch")
+    assert res.returncode == 0, res.stderr
+    rows = [ln.split() for ln in open(tmp_path / "plan" / "diagnose_specimen.table") if not ln.startswith("#")]
+    assert rows[0] == ["description", "sample", "profile", "seed", "material.mu_f", "preparation.method"]
+    assert ["material.mu_f-0.4-sample1-seed1", "'sample1'", "'smoke'", "1", "0.4", "*"] in rows
+    assert ["preparation.method=fill_then_switch-sample1-seed2", "'sample1'", "'smoke'", "2", "*",
+            "'fill_then_switch'"] in rows
+    assert "costs 16 simulations" in res.stdout
+    plan = [run(f"mu{m:g}-{s}", m, s) for m in (0.4, 0.55) for s in (1, 2, 3, 4)]
+    out = str(tmp_path / "d.json")
+    res = run_scoria("diagnose", meas, "--baseline", *baseline, "--runs", *plan, "--out", out,
+                     "--candidate", "material.mu_f=0.4,0.55")
+    assert res.returncode == 0, res.stderr
+    assert "verdict: match: model change: material.mu_f at strength 0." in res.stdout
+    top = json.load(open(out))["candidates"][0]
+    assert top["kind"] == "numeric" and top["neutral"] == 0.7
+    assert abs(top["strength"] - 0.5) < 3 * top["strength_sigma"] + 0.01
+
+
+def test_categorical_choice_is_judged_at_its_level(tmp_path):
+    rng = np.random.default_rng(6)
+
+    def run(name, method, seed, n, c):
+        return make_run(tmp_path / "runs", name, seed=seed, params=_params(**{"preparation.method": method}),
+                        values={"porosity": n + rng.normal(0, 0.002), "coordination_number": c + rng.normal(0, 0.02)})
+    baseline = [run(f"b{s}", "gravity", s, 0.45, 3.1) for s in (1, 2, 3, 4)]
+    fill = [run(f"f{s}", "fill_then_switch", s, 0.39, 4.0) for s in (1, 2, 3, 4)]
+    meas = _meas(tmp_path, [_spec("porosity", 0.39, 0.005), _spec("coordination_number", 4.0, 0.05)])
+    out = str(tmp_path / "d.json")
+    res = run_scoria("diagnose", meas, "--baseline", *baseline, "--runs", *fill, "--out", out,
+                     "--candidate", "preparation.method=fill_then_switch")
+    assert res.returncode == 0, res.stderr
+    assert "verdict: match: model change: preparation.method=fill_then_switch (chi2/dof" in res.stdout
+    assert "(a choice: judged at its level)" in res.stdout
+    top = json.load(open(out))["candidates"][0]
+    assert top["kind"] == "categorical" and top["level"] == "fill_then_switch" and top["strength"] == 1.0
+    # the same choice against data it does not explain (half-way between): the baseline fails and
+    # the choice overshoots, so no candidate is acceptable -- a choice is never fitted "half on"
+    meas2 = _meas(tmp_path, [_spec("porosity", 0.42, 0.004), _spec("coordination_number", 3.55, 0.04)])
+    res = run_scoria("diagnose", meas2, "--baseline", *baseline, "--runs", *fill, "--out", out,
+                     "--candidate", "preparation.method=fill_then_switch")
+    assert res.returncode == 0, res.stderr
+    assert "verdict: not_in_library" in res.stdout
+
+
+def test_context_candidate_fitted_to_its_own_runs(tmp_path):
+    """fill friction with the fill method as context: the baseline (gravity) is not on its curve."""
+    rng = np.random.default_rng(7)
+
+    def run(name, seed, fill_mu_f=None):
+        over = {} if fill_mu_f is None else {"preparation.method": "fill_then_switch", "preparation.fill_mu_f": fill_mu_f}
+        n = 0.45 if fill_mu_f is None else 0.35 + 0.15 * fill_mu_f
+        return make_run(tmp_path / "runs", name, seed=seed, params=_params(**over),
+                        values={"porosity": n + rng.normal(0, 0.002)})
+    baseline = [run(f"b{s}", s) for s in (1, 2, 3, 4)]
+    plan = [run(f"f{m:g}-{s}", s, m) for m in (0.1, 0.3) for s in (1, 2, 3, 4)]
+    meas = _meas(tmp_path, [_spec("porosity", 0.35 + 0.15 * 0.2, 0.004)])
+    out = str(tmp_path / "d.json")
+    cand = "preparation.fill_mu_f=0.1,0.3@preparation.method=fill_then_switch"
+    res = run_scoria("diagnose", meas, "--baseline", *baseline, "--runs", *plan, "--out", out, "--candidate", cand)
+    assert res.returncode == 0, res.stderr
+    top = json.load(open(out))["candidates"][0]
+    assert top["mode"] == "unanchored" and top["neutral"] is None
+    assert abs(top["strength"] - 0.2) < 3 * top["strength_sigma"] + 0.01
+    # one level only: refused with the reason
+    res = run_scoria("diagnose", meas, "--baseline", *baseline, "--runs", *plan[:4], "--out", out,
+                     "--candidate", cand)
+    assert res.returncode == 2 and "at one level only" in res.stderr
+
+
+def test_one_diagnosis_across_both_tests_says_which_test_carried_it(tmp_path):
+    """Specimen porosity cannot tell cohesion from a lower friction; the repose angle can. With
+    both tests in one measurements file the ranking uses both, and the evidence names the test."""
+    rng = np.random.default_rng(8)
+
+    def pair(name, seed, coh=0.0, mu_f=0.7):
+        p = _params(**{"material.mu_f": mu_f})
+        fx = {"rolling_resistance": {"mu_r": 0.6}, **({"cohesion": {"strength": coh}} if coh else {})}
+        n = 0.45 + 0.02 * (coh / 1e4) + 0.02 * (0.7 - mu_f) / 0.3
+        ar = 40.0 + 10.0 * coh / 1e4 - 12.0 * (0.7 - mu_f) / 0.3
+        spec = make_run(tmp_path / "runs", f"{name}-spec", seed=seed, params=p, effects=fx,
+                        values={"porosity": n + rng.normal(0, 0.002)})
+        rep = make_run(tmp_path / "runs", f"{name}-rep", kind="repose", seed=seed, params=p, effects=fx,
+                       values={"angle_of_repose_deg": ar + rng.normal(0, 0.5)})
+        return [spec, rep]
+    baseline = [d for s in (1, 2, 3, 4) for d in pair(f"b{s}", s)]
+    plan = ([d for k in (5000.0, 15000.0) for s in (1, 2, 3, 4) for d in pair(f"c{k:g}-{s}", s, coh=k)]
+            + [d for m in (0.4, 0.55) for s in (1, 2, 3, 4) for d in pair(f"m{m:g}-{s}", s, mu_f=m)])
+    truth_n = 0.45 + 0.02 * 1.0                      # cohesion 10 kPa
+    meas = _meas(tmp_path, [_spec("porosity", truth_n, 0.004),
+                            _spec("angle_of_repose_deg", 50.0, 1.0, test="repose", units="deg")])
+    res = run_scoria("diagnose", meas, "--baseline", *baseline, "--plan", str(tmp_path / "plan"),
+                     "--candidate", "cohesion", "--candidate", "material.mu_f=0.4,0.55")
+    assert res.returncode == 0, res.stderr
+    assert os.path.isfile(tmp_path / "plan" / "diagnose_specimen.table")
+    assert os.path.isfile(tmp_path / "plan" / "diagnose_repose.table")
+    out = str(tmp_path / "d.json")
+    res = run_scoria("diagnose", meas, "--baseline", *baseline, "--runs", *plan, "--out", out,
+                     "--candidate", "cohesion", "--candidate", "material.mu_f=0.4,0.55")
+    assert res.returncode == 0, res.stderr
+    assert "verdict: match: missing effect: cohesion" in res.stdout
+    assert "evidence by test" in res.stdout
+    d = json.load(open(out))
+    mu = [c for c in d["candidates"] if c["candidate"] == "material.mu_f"][0]
+    coh = d["candidates"][0]
+    assert {(e["test"], e["sample"]) for e in coh["evidence"]} == {("specimen", "sample1"), ("repose", "sample1")}
+    # a lower friction raises the porosity as cohesion does, but lowers the angle: ruled out
+    assert not mu["acceptable"]
+    # the baseline misses the angle by 10 sigma and the porosity by 5: the repose test carried it
+    assert coh["carried_by"] == "repose sample1"
+    assert all(e["delta_chi2"] > 10 for e in coh["evidence"])
+
+
+@pytest.mark.parametrize("candidate, needle", [
+    ("material.mu_g=0.4,0.5", "'material.mu_g' is not a key of the baseline's params"),
+    ("preparation.method=gravity", "the baseline already has preparation.method = gravity"),
+    ("material.mu_f=slippery", "is a number in the baseline"),
+    ("preparation.method=0.3,0.4", "the baseline's preparation.method is 'gravity', not a number"),
+])
+def test_candidates_the_baseline_cannot_take_are_refused(tmp_path, candidate, needle):
+    base = [make_run(tmp_path / "runs", f"b{s}", seed=s, params=PARAMS, values={"porosity": 0.45}) for s in (1, 2)]
+    meas = _meas(tmp_path, [_spec("porosity", 0.4, 0.01)])
+    res = run_scoria("diagnose", meas, "--baseline", *base, "--plan", str(tmp_path / "plan"), "--candidate", candidate)
+    assert res.returncode == 2 and needle in res.stderr, res.stderr
+    assert not os.path.exists(tmp_path / "plan")
+
+
+def test_parse_errors_name_the_text():
+    for text, needle in [("preparation.method", "give the values"), ("cohesion=1,2", "give the parameter"),
+                         ("material.mu_f=0.4,fast", "mix numbers and words"),
+                         ("material.mu_f=0.4,0.5@walls.mu", "must be @KEY=VALUE")]:
+        with pytest.raises(ScoriaInputError, match=needle):
+            parse_candidate(text)
+
+
+def test_plan_rows_of_model_choices_resolve_with_the_launchers_params(tmp_path):
+    """Rows for params keys, choices and context are accepted by the yade side's resolver."""
+    base = [make_run(tmp_path / "runs", f"b{s}", seed=s, params=PARAMS, values={"porosity": 0.45}) for s in (1, 2)]
+    meas = _meas(tmp_path, [_spec("porosity", 0.4, 0.01)])
+    res = run_scoria("diagnose", meas, "--baseline", *base, "--plan", str(tmp_path / "plan"),
+                     "--candidate", "material.mu_f=0.4,0.55", "--candidate", "preparation.method=fill_then_switch",
+                     "--candidate", "preparation.fill_mu_f=0.1,0.3@preparation.method=fill_then_switch",
+                     "--candidate", "rolling_resistance.radius=pfc_effective",
+                     "--candidate", "specimen.truncate_below_mm=4.75,6.3")
+    assert res.returncode == 2 and "'specimen.truncate_below_mm' is not a key" in res.stderr
+    res = run_scoria("diagnose", meas, "--baseline", *base, "--plan", str(tmp_path / "plan"),
+                     "--candidate", "material.mu_f=0.4,0.55", "--candidate", "preparation.method=fill_then_switch",
+                     "--candidate", "preparation.fill_mu_f=0.1,0.3@preparation.method=fill_then_switch",
+                     "--candidate", "rolling_resistance.radius=pfc_effective")
+    assert res.returncode == 0, res.stderr
+    seen = [(p["material"]["mu_f"], p["preparation"]["method"], p["preparation"]["fill_mu_f"],
+             p["effects"]["rolling_resistance"].get("radius", "yade_min"))
+            for _, p in plan_rows_resolved(str(tmp_path / "plan" / "diagnose_specimen.table"))]
+    assert (0.4, "gravity", 0.01, "yade_min") in seen
+    assert (0.7, "fill_then_switch", 0.3, "yade_min") in seen
+    assert (0.7, "fill_then_switch", 0.01, "yade_min") in seen
+    assert (0.7, "gravity", 0.01, "pfc_effective") in seen
+    assert len(seen) == 2 * (1 + 2 + 1 + 2 + 1)
