@@ -263,12 +263,22 @@ def model_diff(run, base):
     return {k: a.get(k) for k in sorted(set(a) | set(b)) if not _same(a.get(k), b.get(k))}
 
 
-def candidate_of(diff, candidates, base_effects):
-    """``(candidate, strength)`` of a run whose model differs from the baseline by ``diff``, or None.
+def candidates_of(diff, candidates, base_run):
+    """Every ``(candidate, strength)`` a run whose model differs from the baseline run
+    ``base_run`` by ``diff`` (:func:`model_diff`) belongs to (one run can serve two: a fill at the
+    default fill friction is both ``preparation.method=fill_then_switch`` and the context
+    candidate ``preparation.fill_mu_f@preparation.method=fill_then_switch`` at 0.01).
 
-    The strength of a categorical candidate is 1 (its level), of the others the key's value."""
+    The strength of a categorical candidate is 1 (its level), of the others the key's value (for
+    a context candidate the baseline's value when the run leaves the key as the baseline has it).
+    """
+    base = model_settings(base_run)
+    base_effects = base_run.get("effects") or {}
+    out = []
     for c in candidates:
-        if c.key not in diff or any(not _same(diff.get(k), v) for k, v in c.context.items()):
+        if c.key not in diff and c.anchored:
+            continue
+        if any(not _same(diff.get(k, base.get(k)), v) for k, v in c.context.items()):
             continue
         extra = set(diff) - {c.key} - set(c.context)
         effect = c.effect
@@ -276,14 +286,13 @@ def candidate_of(diff, candidates, base_effects):
             extra = {k for k in extra if k != effect and not k.startswith(effect + ".")}
         if extra:
             continue
-        value = diff[c.key]
+        value = diff.get(c.key, base.get(c.key))
         if c.kind == "categorical":
             if value == c.levels[0]:
-                return c, 1.0
-            continue
-        if _is_number(value):
-            return c, float(value)
-    return None
+                out.append((c, 1.0))
+        elif _is_number(value):
+            out.append((c, float(value)))
+    return out
 
 
 def neutral_of(c, base_run):

@@ -473,14 +473,14 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
     Every test and sample measured counts in one chi^2; each candidate's ``evidence`` says how
     much each (test, sample) contributed, ``carried_by`` the one that contributed most.
     """
-    from .candidates import candidate_of, default_candidates, model_diff, neutral_of
+    from .candidates import candidates_of, default_candidates, model_diff, neutral_of
     from .errors import ScoriaInputError
     base_of = _baseline_of(baseline_runs)
     base_fx = baseline_runs[0]["effects"]
     cand_list = list(candidates) if candidates is not None else default_candidates(base_fx)
     known = {r["dir"] for r in baseline_runs}
     baseline_runs = list(baseline_runs)
-    by_level, ignored, neutral, of_name = {}, [], {}, {c.name: c for c in cand_list}
+    by_level, ignored, neutral, of_name, used = {}, [], {}, {c.name: c for c in cand_list}, set()
     for r in plan_runs:
         if r["dir"] in known:
             continue
@@ -489,13 +489,14 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
         if diff == {}:
             baseline_runs.append(r)
             continue
-        hit = candidate_of(diff, cand_list, base_fx) if diff else None
-        if hit is None:
+        hits = candidates_of(diff, cand_list, base) if diff else []
+        if not hits:
             ignored.append(r["id"])
             continue
-        c, s = hit
-        by_level.setdefault(c.name, {}).setdefault(s, []).append(r)
-        neutral[c.name] = neutral_of(c, base)
+        used.add(r["dir"])
+        for c, s in hits:
+            by_level.setdefault(c.name, {}).setdefault(s, []).append(r)
+            neutral[c.name] = neutral_of(c, base)
     brows = _rows(baseline_runs)
     bvecs = [_vector(observables, row) for row in brows]
     _, meas, sigma, labels, names = bvecs[0][:5]
@@ -538,5 +539,5 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
         r["carried_by"] = f"{top['test']} {top['sample']}" if top["delta_chi2"] > 0 else None
     result["ignored"] = ignored
     result["baseline_effects"] = base_fx
-    result["n_simulations"] = len(baseline_runs) + sum(len(rs) for lv in by_level.values() for rs in lv.values())
+    result["n_simulations"] = len(baseline_runs) + len(used)
     return result

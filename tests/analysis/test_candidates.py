@@ -6,7 +6,7 @@ import os
 import numpy as np
 import pytest
 
-from scoria.candidates import candidate_of, model_diff, parse_candidate
+from scoria.candidates import candidates_of, model_diff, parse_candidate
 from scoria.errors import ScoriaInputError
 from scoria.measurements import save_measurements
 
@@ -42,18 +42,19 @@ def test_diff_matches_a_run_to_its_candidate():
     cands = (parse_candidate("preparation.method=fill_then_switch")
              + parse_candidate("preparation.fill_mu_f=0.1,0.3@preparation.method=fill_then_switch"))
     # the run sets the method AND the fill friction: it is the context candidate's, at 0.1
-    c, s = candidate_of(model_diff(fill, base), cands, base["effects"])
-    assert (c.name, s) == ("preparation.fill_mu_f@preparation.method=fill_then_switch", 0.1)
+    assert [(c.name, s) for c, s in candidates_of(model_diff(fill, base), cands, base)] == [
+        ("preparation.fill_mu_f@preparation.method=fill_then_switch", 0.1)]
+    # the method alone, at the default fill friction: both the choice and the context candidate at 0.01
     only_method = dict(base, params=_params(**{"preparation.method": "fill_then_switch"}))
-    c, s = candidate_of(model_diff(only_method, base), cands, base["effects"])
-    assert (c.kind, s) == ("categorical", 1.0)
+    assert [(c.kind, s) for c, s in candidates_of(model_diff(only_method, base), cands, base)] == [
+        ("categorical", 1.0), ("numeric", 0.01)]
     # a run that changes two things no candidate names belongs to none
     two = dict(base, params=_params(**{"material.mu_f": 0.4, "walls.mu": 0.3}))
-    assert candidate_of(model_diff(two, base), parse_candidate("material.mu_f=0.4,0.55"), base["effects"]) is None
+    assert candidates_of(model_diff(two, base), parse_candidate("material.mu_f=0.4,0.55"), base) == []
     # an effect the baseline lacks may bring its other parameters' defaults along
     twist = dict(base, effects={**base["effects"], "twisting_resistance": {"eta_twist": 0.25, "alpha_ktw": 2.0}})
-    c, s = candidate_of(model_diff(twist, base), parse_candidate("twisting_resistance"), base["effects"])
-    assert (c.name, s) == ("twisting_resistance", 0.25)
+    assert [(c.name, s) for c, s in candidates_of(model_diff(twist, base), parse_candidate("twisting_resistance"),
+                                                   base)] == [("twisting_resistance", 0.25)]
 
 
 def test_params_key_candidate_plan_and_collect(tmp_path):
