@@ -213,6 +213,22 @@ def load_measurements(path):
     return validate(doc, path, _entry_lines(text), require_version=True)
 
 
+def select(observables, names, path):
+    """The observables whose ``name`` is in ``names`` (every test and sample), in file order;
+    a name the file does not hold is an error naming the file (``--only``).
+
+    >>> obs = [{"name": "porosity"}, {"name": "gsd"}, {"name": "porosity"}]
+    >>> len(select(obs, ["porosity"], "m.yaml"))
+    2
+    """
+    have = {o["name"] for o in observables}
+    missing = [n for n in names if n not in have]
+    if missing:
+        raise ScoriaInputError(f"--only {missing[0]}: {path} has no such observable "
+                               f"(it has: {', '.join(sorted(have))})")
+    return [o for o in observables if o["name"] in set(names)]
+
+
 def _plain(entry):
     """An observable as it is written to file (no internal fields, plain floats)."""
     out = {}

@@ -228,3 +228,18 @@ def test_plan_rows_of_model_choices_resolve_with_the_launchers_params(tmp_path):
     assert (0.7, "fill_then_switch", 0.01, "yade_min") in seen
     assert (0.7, "gravity", 0.01, "pfc_effective") in seen
     assert len(seen) == 2 * (1 + 2 + 1 + 2 + 1)
+
+
+def test_only_restricts_the_measurements_and_names_a_missing_one(tmp_path):
+    """--only (compare, diagnose): a subset of the file's observables; a name it lacks: exit 2."""
+    base = [make_run(tmp_path / "runs", f"b{s}", seed=s, params=PARAMS,
+                     values={"porosity": 0.45 + 0.001 * s, "coordination_number": 3.1}) for s in (1, 2)]
+    meas = _meas(tmp_path, [_spec("porosity", 0.45, 0.01), _spec("coordination_number", 4.0, 0.05)])
+    res = run_scoria("compare", meas, *base, "--out", str(tmp_path / "cmp"), "--no-history", "--only", "porosity")
+    assert res.returncode == 0, res.stderr
+    rows = json.load(open(tmp_path / "cmp" / "compare.json"))["rows"]
+    assert [r["name"] for r in rows] == ["porosity"]
+    res = run_scoria("diagnose", meas, "--baseline", *base, "--plan", str(tmp_path / "plan"),
+                     "--only", "porosity,angle_of_repose_deg")
+    assert res.returncode == 2 and "--only angle_of_repose_deg" in res.stderr and str(meas) in res.stderr
+    assert not os.path.exists(tmp_path / "plan")

@@ -103,3 +103,17 @@ def jsonable(obj):
     if isinstance(obj, np.bool_):
         return bool(obj)
     return obj
+
+
+def add_only_argument(p):
+    """``--only NAME,...``: use these observables of the measurements file (compare, diagnose)."""
+    p.add_argument("--only", type=lambda t: [n.strip() for n in t.split(",") if n.strip()], default=None,
+                   metavar="NAME,...", help="use only these observables of the measurements file, every "
+                   "test and sample (e.g. porosity,coordination_number,angle_of_repose_deg)")
+
+
+def measurements_of(args, path):
+    """The measurements file's observables, restricted by ``--only`` when given."""
+    from ..measurements import load_measurements, select
+    obs = load_measurements(path)
+    return select(obs, args.only, path) if args.only else obs

@@ -10,7 +10,7 @@ from ..compare import append_history, compare, history_record, residual_figure
 from ..text import comparison_lines
 from ..runs import load_all
 from ..errors import ScoriaInputError
-from ..measurements import load_measurements
+from ._shared import add_only_argument, measurements_of
 from ..outputs import check_file, check_folder, default_output, staged_folder
 
 
@@ -24,6 +24,7 @@ def register(sub):
     p.add_argument("--history", default="model_error_history.jsonl",
                    help="history file to append to (default ./model_error_history.jsonl)")
     p.add_argument("--no-history", action="store_true", help="do not append a history record")
+    add_only_argument(p)
     p.set_defaults(func=run)
 
 
@@ -43,10 +44,12 @@ def run(args):
         if os.path.realpath(args.history).startswith(os.path.realpath(args.out) + os.sep):
             raise ScoriaInputError(f"--history {args.history}: lies inside --out {args.out}, "
                                    "which is replaced whole: keep the history outside it")
-    obs = load_measurements(args.measurements)
+    obs = measurements_of(args, args.measurements)
     runs = load_all(args.run_dirs)
     result = compare(obs, runs)
     record = history_record(result, runs, args.measurements)
+    if args.only:
+        record["only"] = args.only             # a selection's chi2 is not the whole file's
     with staged_folder(args.out, "compare", inputs=inputs) as tmp:
         write_json(os.path.join(tmp, "compare.json"), {**record, "rows": result["rows"],
                    "missing_reasons": result["missing"], "unmeasured": result["unmeasured"],

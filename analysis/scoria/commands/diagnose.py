@@ -15,7 +15,7 @@ from ..candidates import check_candidates, default_candidates, parse_candidate, 
 from ..diagnose import LIBRARY, as_json, diagnose_runs
 from ..text import diagnosis_lines
 from ..errors import ScoriaInputError
-from ..measurements import load_measurements
+from ._shared import add_only_argument, measurements_of
 from ..options import seed_list
 from ..outputs import check_file, default_output, json_with_keys, text_starting
 
@@ -42,6 +42,7 @@ def register(sub):
     p.add_argument("--out", default=default_output("diagnose"),
                    help="diagnosis JSON (default ./diagnosis.json); an existing file is replaced only if it "
                         "is an earlier diagnosis")
+    add_only_argument(p)
     p.set_defaults(func=run)
 
 
@@ -75,7 +76,7 @@ def run(args):
     for text in args.candidate:                                  # a bad --candidate: before any work
         parse_candidate(text)
     _check_outputs(args, inputs)
-    obs = load_measurements(args.measurements)
+    obs = measurements_of(args, args.measurements)
     baseline = load_all(args.baseline)
     cands = _candidates(args, baseline[0]["effects"])
     check_candidates(cands, baseline)
