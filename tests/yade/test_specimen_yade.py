@@ -245,9 +245,10 @@ def test_checkpoint_resume_after_kill(tmp_path):
 def test_yade_batch_table_runs_and_overrides(tmp_path):
     need_yade()
     t = tmp_path / "specimens_tiny.table"
+    # '*' (the default) in a dotted column: yade's readParamsFromTable needs a default for it
     t.write_text("description sample profile mu_r specimen.box_side specimen.target_height "
-                 "specimen.truncate_below_mm\n"
-                 "tiny_s1 'sample1' 'smoke' 0.3 0.05 0.05 6.3\n")
+                 "specimen.truncate_below_mm equilibrium.max_steps\n"
+                 "tiny_s1 'sample1' 'smoke' 0.3 0.05 0.05 6.3 *\n")
     env = dict(os.environ, SCORIA_RUNS=str(tmp_path / "runs"))
     res = subprocess.run([SYSTEM_PYTHON, LAUNCH, "batch", str(t), "--jobs", "1"], env=env,
                          capture_output=True, text=True, timeout=300, cwd=ROOT)

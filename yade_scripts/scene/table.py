@@ -149,13 +149,16 @@ def current_row():
     import yade.params
     spec = os.environ["YADE_BATCH"]
     path, line = spec.rsplit(":", 1)
-    try:
-        utils.readParamsFromTable(noTableOk=False, unknownOk=True)
-    except Exception as exc:                               # noqa: BLE001
-        raise TableError(f"{path}:{line}: {exc}") from None
     table = parse_table(path)
     check_jobs(table, path)
     raw = table[int(line)]
+    # yade replaces a '*' by the default passed for its column (a KeyError without one): 'None',
+    # never read, since the params resolver takes the default of a '*' column itself
+    defaults = {k: "None" for k, v in raw.items() if v == "*" and k != "description"}
+    try:
+        utils.readParamsFromTable(noTableOk=False, unknownOk=True, **defaults)
+    except Exception as exc:                               # noqa: BLE001
+        raise TableError(f"{path}:{line}: {exc}") from None
     values = {k: getattr(yade.params.table, k) for k in raw if k != "description" and raw[k] != "*"}
     from yade import O
     try:
