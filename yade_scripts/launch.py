@@ -6,6 +6,10 @@
     launch.py repose   [--sample NAME] --profile NAME --out DIR [same options; sample1 by default]
     launch.py effects                  list the effects with parameters, defaults, ranges, units
     launch.py batch TABLE [--jobs N]   run a yade-batch table (format: scene/table.py)
+    launch.py batch TABLE --slurm [--time T] [--partition P] [--max-parallel N] [--cpus-per-task N]
+                      | --status | --wait [--then CMD]
+                                       the same table as one SLURM job array (scene/slurm.py,
+                                       docs/cluster.md): submit, per-row status, wait and collect
     launch.py COMMAND --help           every option of COMMAND, the profiles and samples
 
 For command X it resolves and VALIDATES everything first (scene/params.py, scene/outdir.py,
@@ -352,36 +356,76 @@ def _batch_parser():
             "exit status: 0 every job exported; 2 bad input (nothing started); 3 a job did not "
             "settle (its log says so; the other jobs' exports are kept); 1 a job failed otherwise; "
             "130 interrupted by Ctrl-C (143 SIGTERM): every job is stopped and one line says what "
-            "was kept.")))
+            "was kept.",
+            "SLURM: --slurm 0 submitted (or nothing to do: every row done, pending or running), 2 bad "
+            "input or sbatch refused (nothing submitted, nothing written); --status 0; --wait 0 every "
+            "row done (then --then CMD's status), 1 a row failed or is missing.")))
 
 
 def _batch(argv):
     ap = _batch_parser()
     ap.add_argument("table", help="the .table file (e.g. params/batch/specimens_smoke.table)")
-    ap.add_argument("--jobs", type=_whole(1), default=2, metavar="N",
+    ap.add_argument("--jobs", type=_whole(1), default=None, metavar="N",
                     help="jobs run at the same time, one core each (default 2)")
-    ap.add_argument("--job-threads", type=_whole(1, 64), default=1, metavar="N",
+    ap.add_argument("--job-threads", type=_whole(1, 64), default=None, metavar="N",
                     help="YADE's OpenMP threads per job (yade-batch --job-threads; default 1): --jobs 1 "
                          "--job-threads 2 runs one job on both cores of this machine")
-    ap.add_argument("--yade-batch", default="yade-batch", metavar="EXE",
+    ap.add_argument("--yade-batch", default=None, metavar="EXE",
                     help="the yade-batch executable (default yade-batch)")
+    from scene import slurm
+    slurm.add_options(ap, _whole)
     a = ap.parse_args(argv)
-    path = os.path.abspath(a.table)
+    path, command, script, folder, resolved = _checked_table(a.table)
+    if slurm.requested(a):
+        if a.jobs is not None or a.job_threads is not None or a.yade_batch is not None:
+            given = "--jobs" if a.jobs is not None else "--job-threads" if a.job_threads is not None else "--yade-batch"
+            _fail(f"{given}: an option of the local run; a SLURM array takes --max-parallel and --cpus-per-task "
+                  "(docs/cluster.md)")
+        try:
+            return slurm.main(a, path, command, folder, resolved)
+        except slurm.SlurmInputError as exc:
+            _fail(str(exc))
+    jobs, job_threads = a.jobs or 2, a.job_threads or 1
+    yade_batch = a.yade_batch or "yade-batch"
+    if not _which(yade_batch) and not (os.path.sep in yade_batch and os.access(yade_batch, os.X_OK)):
+        _fail(f"--yade-batch {yade_batch}: not found on PATH (./run_all.sh setup installs Debian's yade)")
+    try:
+        created = outdir.prepare(folder, option=f"{a.table}: the runs folder {folder}")
+    except outdir.OutDirError as exc:
+        _fail(str(exc))
+    # --log: yade-batch would put the job logs next to the script (yade_scripts/); keep them with the runs.
+    # ($ would expand to the script's full path, so the script's base name is written out.)
+    cmd = [yade_batch, "--disable-pynotify", f"-j{jobs * job_threads}", f"--job-threads={job_threads}",
+           "--log", os.path.join(folder, table.log_name(command, "@")), path, script]
+    print(f"running {len(resolved)} jobs of {command}.py, logs and run folders in "
+          f"{os.path.relpath(folder)}: " + " ".join(cmd), file=sys.stderr, flush=True)
+    status = _run_child(cmd, lambda: _kept_batch(folder, resolved), cwd=folder, own_group=True)
+    outdir.remove_if_empty(created)
+    if status != 0:
+        return status
+    return _batch_summary(folder, command, resolved)
+
+
+def _checked_table(table_arg):
+    """Every row of the table ``table_arg`` validated before any job starts (local or SLURM):
+    (absolute path, script name, script path, runs folder, {line: (description, run folder,
+    resolved params)}); bad input exits 2 with one line naming table:line and the column."""
+    path = os.path.abspath(table_arg)
     if not os.path.isfile(path):
-        _fail(f"{a.table}: no such table file")
+        _fail(f"{table_arg}: no such table file")
     try:
         rows = table.parse_table(path)
-        table.check_jobs(rows, a.table)
+        table.check_jobs(rows, table_arg)
     except table.TableError as exc:
         _fail(str(exc))
     command = table.script_of(path)
     script = os.path.join(HERE, f"{command}.py")
     if not os.path.isfile(script):
-        _fail(f"{a.table}: runs script '{command}' but {os.path.relpath(script)} does not exist")
+        _fail(f"{table_arg}: runs script '{command}' but {os.path.relpath(script)} does not exist")
     folder = os.path.dirname(table.run_folder(P.ROOT, path, "x"))
     resolved = {}
     for line, row in rows.items():          # validate every job before starting any
-        where = f"{a.table}:{line}"
+        where = f"{table_arg}:{line}"
         try:
             params = P.resolve(command, None, None, table_row={k: v for k, v in row.items() if v != "*"},
                                table_where=where)
@@ -394,37 +438,11 @@ def _batch(argv):
         except outdir.OutDirError as exc:
             _fail(str(exc))
         resolved[line] = (row["description"], run, params)
-    if not _which(a.yade_batch) and not (os.path.sep in a.yade_batch and os.access(a.yade_batch, os.X_OK)):
-        _fail(f"--yade-batch {a.yade_batch}: not found on PATH (./run_all.sh setup installs Debian's yade)")
-    try:
-        created = outdir.prepare(folder, option=f"{a.table}: the runs folder {folder}")
-    except outdir.OutDirError as exc:
-        _fail(str(exc))
-    # --log: yade-batch would put the job logs next to the script (yade_scripts/); keep them with the runs.
-    # ($ would expand to the script's full path, so the script's base name is written out.)
-    cmd = [a.yade_batch, "--disable-pynotify", f"-j{a.jobs * a.job_threads}", f"--job-threads={a.job_threads}",
-           "--log", os.path.join(folder, f"{command}.py.@.log"), path, script]
-    print(f"running {len(rows)} jobs of {command}.py, logs and run folders in "
-          f"{os.path.relpath(folder)}: " + " ".join(cmd), file=sys.stderr, flush=True)
-    status = _run_child(cmd, lambda: _kept_batch(folder, resolved), cwd=folder, own_group=True)
-    outdir.remove_if_empty(created)
-    if status != 0:
-        return status
-    return _batch_summary(folder, command, resolved)
-
-
-def _exported(run, params):
-    meta = os.path.join(run, "meta.yaml")
-    try:
-        import yaml
-        with open(meta, encoding="utf-8") as fh:
-            return (yaml.safe_load(fh) or {}).get("params") == P.to_plain(params)
-    except (OSError, ValueError):
-        return False
+    return path, command, script, folder, resolved
 
 
 def _kept_batch(folder, resolved):
-    done = sum(_exported(run, params) for _, run, params in resolved.values())
+    done = sum(outdir.exported_with(run, params) for _, run, params in resolved.values())
     ckpt = sum(os.path.isfile(os.path.join(run, outdir.CHECKPOINT, "scene.yade.gz"))
                for _, run, _ in resolved.values())
     return (f"every job stopped; {done} of {len(resolved)} exported run folders in {folder} are "
@@ -436,10 +454,10 @@ def _batch_summary(folder, command, resolved):
     """yade-batch exits 0 even when jobs fail: 0 if every job exported, else 3 / 1 (one line)."""
     failed, unsettled = [], 0
     for line, (desc, run, params) in resolved.items():
-        if _exported(run, params):
+        if outdir.exported_with(run, params):
             continue
         failed.append(desc)
-        log = os.path.join(folder, f"{command}.py.{desc}.log")
+        log = os.path.join(folder, table.log_name(command, desc))
         try:
             with open(log, encoding="utf-8", errors="replace") as fh:
                 unsettled += "NOT settled" in fh.read()
@@ -449,7 +467,7 @@ def _batch_summary(folder, command, resolved):
         return 0
     print(f"error: {len(failed)} of {len(resolved)} jobs not exported ({', '.join(failed[:6])}"
           f"{' ...' if len(failed) > 6 else ''}; {unsettled} not settled): see their logs "
-          f"{os.path.join(folder, command + '.py.<description>.log')}", file=sys.stderr, flush=True)
+          f"{os.path.join(folder, table.log_name(command, '<description>'))}", file=sys.stderr, flush=True)
     return 3 if unsettled == len(failed) else 1
 
 
@@ -484,6 +502,9 @@ def main(argv=None):
         return 0
     if command == "batch":
         return _batch(rest)
+    if command == "slurm-task":             # internal: the call in a SLURM array's batch script
+        from scene import slurm
+        return slurm.task_main(rest)
     if command.startswith("-") or not os.path.isfile(os.path.join(HERE, f"{command}.py")):
         scripts = sorted(f[:-3] for f in os.listdir(HERE) if f.endswith(".py") and f != "launch.py")
         _fail(f"unknown command '{command}' (commands: {', '.join(scripts)}, effects, batch; "

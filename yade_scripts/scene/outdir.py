@@ -130,6 +130,13 @@ def check(out, command, option="--out"):
     return path
 
 
+def exported_with(run, params):
+    """True when the run folder ``run`` holds a complete export (meta.yaml) made with exactly the
+    resolved ``params``: the rule by which a batch (local or SLURM) skips a finished row."""
+    from .params import to_plain
+    return _yaml_field(os.path.join(run, "meta.yaml"), "params") == to_plain(params)
+
+
 def prepare(path, option="--out"):
     """Create ``path`` (and missing parents) and prove it writable with a probe file.
 

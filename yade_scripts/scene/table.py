@@ -137,6 +137,16 @@ def run_folder(root, table_path, description):
     return os.path.join(runs, stem, description)
 
 
+def log_name(script, description):
+    """The file name of a row's log beside its run folders, as the local yade-batch writes it
+    (``--log <script>.py.@.log``) and a SLURM array task too.
+
+    >>> log_name("specimen", "sample1_smoke")
+    'specimen.py.sample1_smoke.log'
+    """
+    return f"{script}.py.{description}.log"
+
+
 def current_row():
     """Inside a yade-batch job: (row dict without '*' columns, 'table:line', table path).
 
