@@ -2,7 +2,7 @@
 # Entry point of the scoria DEM suite: params -> yade_scripts -> runs/<name>/ -> scoria -> report.
 #
 #   ./run_all.sh                 main job (installs what it needs, then specimens, analysis, repose sweep, report)
-#   ./run_all.sh test            set up and run the whole test suite
+#   ./run_all.sh test            set up (yade, the venv, slurm for its tests) and run the whole test suite
 #   ./run_all.sh specimen ...    one cubic specimen   (see --help)
 #   ./run_all.sh repose ...      one angle-of-repose test (see --help)
 #   ./run_all.sh effects         list the physical effects (plug-ins) a run can switch on
@@ -46,6 +46,20 @@ ensure_venv() {
     "$VENV/bin/python" -m pip install -q -e ".[test,fast]"
     rm -f "$VENV"/.installed-*
     touch "$stamp"
+}
+
+ensure_slurm() {
+    # The SLURM tests start a private single-node cluster (tests/helpers/slurm_cluster.py) from
+    # Debian's packages; their postinst starts no daemon without systemd, and nothing is configured
+    # in /etc. A failed install is not fatal here: those tests then fail under CI=true, skip elsewhere.
+    local debs="slurmctld slurmd slurm-client munge" p missing=""
+    for p in munged slurmctld slurmd sbatch squeue scontrol sinfo scancel; do
+        command -v "$p" >/dev/null 2>&1 || [ -x "/usr/sbin/$p" ] || missing="$missing $p"
+    done
+    [ -z "$missing" ] && return
+    say "installing Debian's $debs with apt-get for the SLURM tests (missing:$missing; about 20 s)"
+    { as_root apt-get update -qq && DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq $debs >/dev/null; } ||
+        say "warning: could not install $debs: the SLURM tests will fail under CI=true and skip elsewhere"
 }
 
 setup() { ensure_yade; ensure_venv; }
@@ -113,6 +127,7 @@ case "$cmd" in
     setup) setup ;;
     test)
         setup
+        ensure_slurm
         say "running the test suite: $VENV/bin/python -m pytest $*"
         exec "$VENV/bin/python" -m pytest "$@"
         ;;
