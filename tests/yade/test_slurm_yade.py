@@ -62,8 +62,8 @@ def cluster():
         shutil.rmtree(folder, ignore_errors=True)
 
 
-def _batch(cluster, tmp_path, *args, timeout=300):
-    env = dict(cluster.env, SCORIA_RUNS=str(tmp_path / "runs"))
+def _batch(cluster, tmp_path, *args, timeout=300, extra_env=None):
+    env = dict(cluster.env, SCORIA_RUNS=str(tmp_path / "runs"), **(extra_env or {}))
     return subprocess.run([SYSTEM_PYTHON, LAUNCH, "batch", *args], capture_output=True, text=True,
                           env=env, cwd=ROOT, timeout=timeout)
 
@@ -100,7 +100,34 @@ def _fake_done_row(table, line, run):
                         "params": P.to_plain(params)}, fh)
 
 
-def test_bad_input_is_refused_before_anything_is_submitted(cluster, tmp_path):
+#: A yade that ignores SIGTERM (as a process stuck in a long step would): slurm's SIGKILL after
+#: KillWait ends it and the task wrapper, so the row is left with a start and no exit marker.
+STUBBORN_YADE = """#!/bin/sh
+trap '' TERM
+echo "stubborn yade $*"
+sleep 600
+"""
+
+
+@pytest.fixture(scope="module")
+def time_limited(cluster, tmp_path_factory):
+    """A one-row array with a 1-minute time limit and a yade that ignores SIGTERM, submitted when
+    the module starts (slurm checks limits about every 30 s: it ends 60-95 s later, while the
+    other tests run on the node's other CPU). Returns (tmp folder, table, job id)."""
+    tmp = tmp_path_factory.mktemp("time_limit")
+    fake = tmp / "yade"
+    fake.write_text(STUBBORN_YADE)
+    fake.chmod(0o755)
+    table = tmp / "specimens_tl.table"
+    table.write_text(f"# script: specimen\n{COLUMNS}\nforever {TINY} * *\n")
+    res = _batch(cluster, tmp, str(table), "--slurm", "--time", "1", extra_env={"YADE": str(fake)})
+    assert res.returncode == 0, res.stdout + res.stderr
+    (job, _, rows), = _jobs(tmp / "runs" / "specimens_tl")
+    assert rows == "3:forever"
+    return tmp, table, job
+
+
+def test_bad_input_is_refused_before_anything_is_submitted(cluster, tmp_path, time_limited):
     table = tmp_path / "specimens_bad.table"
     table.write_text(f"# script: specimen\n{COLUMNS}\n"
                      f"fine {TINY} * *\n"
@@ -186,9 +213,21 @@ def test_array_runs_rows_as_the_local_batch_does_and_resubmits_only_what_failed(
     table.write_text("\n".join(x for x in table.read_text().splitlines() if not x.startswith("unsettled")) + "\n")
     res = _batch(cluster, tmp_path, str(table), "--slurm")
     assert res.returncode == 0 and "nothing to do: 3 of 3 rows done" in res.stderr, res.stdout + res.stderr
-    assert len(_jobs(folder)) == 2 and not [x for x in _queue(cluster) if x.strip()]
+    assert len(_jobs(folder)) == 2 and not [x for x in _queue(cluster) if x.startswith((f"{job}_", f"{job2}_"))]
     res = _batch(cluster, tmp_path, str(table), "--wait", "--poll", "1")
     assert res.returncode == 0 and "the step that follows: echo collected" in res.stdout, res.stdout + res.stderr
     res = _batch(cluster, tmp_path, str(table), "--wait", "--then", f"echo collected > {tmp_path / 'then.txt'}")
     assert res.returncode == 0 and (tmp_path / "then.txt").read_text() == "collected\n", res.stderr
     print(f"slurm array scenario: {time.monotonic() - t0:.0f} s")
+
+
+def test_time_limit_kill_leaves_a_failed_row_to_resubmit(cluster, time_limited):
+    """SIGTERM at the limit, SIGKILL after KillWait: no exit marker, the row is failed."""
+    tmp, table, job = time_limited
+    res = _batch(cluster, tmp, str(table), "--wait", "--poll", "2", timeout=240)
+    assert res.returncode == 1 and _states(res) == {"forever": "failed"}, res.stdout + res.stderr
+    assert "without an exit marker (SIGKILL: time limit" in res.stdout
+    folder = tmp / "runs" / "specimens_tl"
+    assert "DUE TO TIME LIMIT" in (folder / ".slurm" / f"{job}_3.out").read_text()
+    assert (folder / ".slurm" / "forever.started").exists() and not (folder / ".slurm" / "forever.exit").exists()
+    assert "stubborn yade -j1 -n -x" in (folder / "specimen.py.forever.log").read_text()
