@@ -131,7 +131,15 @@ case "$cmd" in
         say "running the test suite: $VENV/bin/python -m pytest $*"
         exec "$VENV/bin/python" -m pytest "$@"
         ;;
-    specimen|repose|effects|batch) ensure_yade; launch "$cmd" "$@" ;;
+    batch)
+        # A SLURM submission, status or wait needs no yade here (the nodes run it), only the
+        # launcher's PyYAML; without it, or for a local run, install as for every other command.
+        case " $* " in
+            *" --slurm "*|*" --status "*|*" --wait "*) "$YADE_PY" -c "import yaml" 2>/dev/null || ensure_yade ;;
+            *) ensure_yade ;;
+        esac
+        launch batch "$@" ;;
+    specimen|repose|effects) ensure_yade; launch "$cmd" "$@" ;;
     scoria) ensure_venv; scoria "$@" ;;
     -h|--help|help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//' ;;
     *) say "error: unknown command '$cmd' (try ./run_all.sh --help)"; exit 2 ;;

@@ -267,7 +267,9 @@ def row_states(folder, command, resolved, queued=None):
         if outdir.exported_with(run, params):
             state, detail = "done", "exported with these params"
         elif job is None:
-            state, detail = "missing", "never submitted" + resume
+            other = os.path.isfile(os.path.join(run, "meta.yaml"))
+            state, detail = "missing", "never submitted" + (
+                "; exported with other params (a run replaces that export)" if other else "") + resume
         elif isinstance(queued, QueueError):
             state, detail = "unknown", f"job {job[0]}_{job[1]}: {queued}"
         elif (job[0], job[1]) in (queued or {}):
