@@ -14,7 +14,8 @@ run.checkpoint_interval_s > 0):
   heap  the grains run out and the heap comes to rest (the same criterion, within
         repose.max_settle_time of simulated time);
 then export: spheres.txt, contacts.csv, wall_contacts.csv, meta.yaml (``repose`` block),
-specimen.vtu (the side view heap.png is drawn by `scoria repose RUN`).
+specimen.vtu and the VTKExporter files (scene/export.py; the side view heap.png is drawn by
+`scoria repose RUN`).
 Exit 0 exported, 2 bad parameters (checked before any scene is built), 3 not settled (nothing
 exported).
 """

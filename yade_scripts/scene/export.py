@@ -2,7 +2,12 @@
 
 Files: spheres.txt (``#format x_y_z_r``, sphere k = line k after the header, readable by
 ymport.text), contacts.csv, wall_contacts.csv, meta.yaml, specimen.vtu, members.csv (only when
-spheres are clump members). Only bodies whose shape is a Sphere are exported (clump bodies are
+spheres are clump members), and the ParaView files of YADE's own ``yade.export.VTKExporter``
+(``scene.outdir.VTK_SPHERES``: points with ``radius``, ``id`` (YADE body id), ``velocity``,
+``angular_velocity``; ``VTK_INTERACTIONS``: one line cell per sphere-sphere contact with
+``normal_force``, ``shear_force`` (N vectors), ``fn``, ``fs`` (N); absent when there is no contact).
+The VTKExporter files are what YADE users open in ParaView (legacy .vtk, 6 significant digits);
+specimen.vtu (XML, 9 digits, radius only) is kept beside them for readers of earlier runs. Only bodies whose shape is a Sphere are exported (clump bodies are
 skipped); contacts between members of one clump are not exported.
 
 Replacement rule (docs/contracts.md, "Run folders"): every file is first written completely into
@@ -25,7 +30,7 @@ import yaml
 from yade import O
 from yade.wrapper import Sphere
 
-from .outdir import begin_export, commit_export
+from .outdir import VTK_BASE, begin_export, commit_export
 from .params import to_plain
 
 SPHERES_HEADER = "#format x_y_z_r"
@@ -53,6 +58,12 @@ def _spheres_text(index):
     return "\n".join(lines) + "\n"
 
 
+def _same_clump(a, b):
+    """True when bodies ``a`` and ``b`` are members of one clump (their contact is not exported)."""
+    ba, bb = O.bodies[a], O.bodies[b]
+    return bool(ba.isClumpMember and bb.isClumpMember and ba.clumpId == bb.clumpId)
+
+
 def _contacts(index, walls_by_id):
     sph, wal = [CONTACTS_HEADER], [WALL_CONTACTS_HEADER]
     for i in O.interactions:
@@ -64,8 +75,7 @@ def _contacts(index, walls_by_id):
         fn = i.phys.normalForce.norm()
         fs = i.phys.shearForce.norm()
         if a in index and b in index:
-            ba, bb = O.bodies[a], O.bodies[b]
-            if ba.isClumpMember and bb.isClumpMember and ba.clumpId == bb.clumpId:
+            if _same_clump(a, b):
                 continue
             ia, ib = index[a], index[b]
             # ScGeom normal points from body 1 towards body 2; keep id1 < id2
@@ -126,6 +136,35 @@ def _vtu(index):
     )
 
 
+def _sphere_pairs(index):
+    """(id1, id2) body ids of the real sphere-sphere interactions, members of one clump left out."""
+    pairs = []
+    for i in O.interactions:
+        if not i.isReal or i.id1 not in index or i.id2 not in index:
+            continue
+        if not _same_clump(i.id1, i.id2):
+            pairs.append((i.id1, i.id2))
+    return pairs
+
+
+def _vtk_exporter(folder, index):
+    """Write ``outdir.VTK_SPHERES`` and ``VTK_INTERACTIONS`` into ``folder`` with YADE's own
+    ``yade.export.VTKExporter`` (the interactions file only when there is a contact)."""
+    from yade.export import VTKExporter
+    vtk = VTKExporter(os.path.join(folder, VTK_BASE))
+    vtk.exportSpheres(ids=list(index), what={"id": "b.id", "velocity": "b.state.vel",
+                                             "angular_velocity": "b.state.angVel"},
+                      comment="scoria export: spheres (m), radius (m), YADE body id, velocity (m/s), "
+                              "angular velocity (rad/s)")
+    pairs = _sphere_pairs(index)
+    if pairs:
+        vtk.exportInteractions(ids=pairs, what={"normal_force": "i.phys.normalForce",
+                                                "shear_force": "i.phys.shearForce",
+                                                "fn": "i.phys.normalForce.norm()",
+                                                "fs": "i.phys.shearForce.norm()"},
+                               comment="scoria export: sphere-sphere contacts, forces (N)")
+
+
 def _write(folder, name, text):
     with open(os.path.join(folder, name), "w") as fh:
         fh.write(text)
@@ -164,6 +203,7 @@ def export_run(out_dir, kind, params, extra_meta, walls_by_id):
     if members:
         _write(stage, "members.csv", members)
     _write(stage, "specimen.vtu", _vtu(index))
+    _vtk_exporter(stage, index)
     others = commit_export(out_dir)           # the new export is complete: replace the old one
     if others:
         print(f"[export] {out_dir} also holds {', '.join(others[:6])}"

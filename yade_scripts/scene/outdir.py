@@ -38,8 +38,13 @@ from .params import ParamsError
 #: The files an export writes (and the only ones it ever replaces or removes). heap.png was
 #: written by repose exports until scoria took over the figure (scoria repose RUN writes
 #: RUN/repose/heap.png): kept here so that a new export removes an old export's stale one.
+#: yade.export.VTKExporter's files for ParaView (scene/export.py): the base name it is given and
+#: the names it writes for snapshot 0 (spheres; sphere-sphere interactions).
+VTK_BASE = "specimen"
+VTK_SPHERES = VTK_BASE + "-spheres-00000000.vtk"
+VTK_INTERACTIONS = VTK_BASE + "-intrs-00000000.vtk"
 OWN_FILES = ("spheres.txt", "contacts.csv", "wall_contacts.csv", "members.csv", "specimen.vtu",
-             "heap.png", "meta.yaml")
+             VTK_SPHERES, VTK_INTERACTIONS, "heap.png", "meta.yaml")
 CHECKPOINT = ".checkpoint"      # a running/killed run's checkpoint (scene/checkpoint.py)
 STAGING = ".export.part"        # the export being written (scene/export.py)
 
