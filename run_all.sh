@@ -7,7 +7,7 @@
 #   ./run_all.sh repose ...      one angle-of-repose test (see --help)
 #   ./run_all.sh effects         list the physical effects (plug-ins) a run can switch on
 #   ./run_all.sh scoria ...      the analysis CLI inside the project's virtual environment
-#   ./run_all.sh setup           only install (yade from Debian, the venv)
+#   ./run_all.sh setup           only install (yade from Debian, the venv; `test` also installs chromium)
 set -euo pipefail
 cd "$(dirname "$0")"
 ROOT=$PWD
@@ -48,6 +48,16 @@ ensure_venv() {
     touch "$stamp"
 }
 
+ensure_chromium() {
+    # The report's browser test (tests/analysis/test_report_browser.py) opens the page in Debian's
+    # chromium headless; under CI=true it fails without it. ~30 s with apt-get (measured: 26 s).
+    if command -v chromium >/dev/null 2>&1; then return; fi
+    say "installing Debian's chromium with apt-get (the report's browser test; about half a minute)"
+    as_root apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq chromium >/dev/null
+    command -v chromium >/dev/null || { say "error: chromium still not on PATH after apt-get install"; exit 1; }
+}
+
 setup() { ensure_yade; ensure_venv; }
 
 scoria() { "$VENV/bin/scoria" "$@"; }
@@ -85,14 +95,11 @@ main_specimens() {
 }
 
 main_analysis() {
-    # Fabric of each specimen (reduced cube: the largest cmc that keeps the 2 Dmin margin),
-    # then both samples on the paper's figures.
-    local r dirs=()
+    # Fabric of each specimen (reduced cube: the largest cmc that keeps the 2 Dmin margin).
+    local r
     for r in $(table_runs params/batch/specimens_quick.table); do
         scoria analyze "$r" --cmc-edge-fit --out "$r/analysis"
-        dirs+=("$r/analysis")
     done
-    scoria report "${dirs[@]}" --out runs/report/specimens_quick
 }
 
 main_repose() {
@@ -102,8 +109,16 @@ main_repose() {
 }
 
 main_report() {
-    say "report: runs/report/ (specimens_quick/: Fig 8-11, 13 for both samples; calibration/: Fig 6, 7)"
-    ls -1 runs/report/* >&2 || true
+    # The comparison with the paper's values, then one page (HTML + Markdown) of the paper's
+    # tables and figures beside ours: both samples, the calibration, the comparison.
+    local runs; runs=$(table_runs params/batch/specimens_quick.table)
+    # shellcheck disable=SC2086
+    scoria compare params/measurements/paper.yaml $runs --out runs/report/compare --no-history
+    local opt=(--calibration runs/report/calibration --compare runs/report/compare)
+    [ -f runs/report/model_error_history.jsonl ] && opt+=(--history runs/report/model_error_history.jsonl)
+    # shellcheck disable=SC2086
+    scoria report $runs "${opt[@]}" --out runs/report/specimens_quick
+    say "report: $ROOT/runs/report/specimens_quick/report.html (and report.md beside it)"
 }
 
 cmd=${1:-main}
@@ -113,6 +128,7 @@ case "$cmd" in
     setup) setup ;;
     test)
         setup
+        ensure_chromium
         say "running the test suite: $VENV/bin/python -m pytest $*"
         exec "$VENV/bin/python" -m pytest "$@"
         ;;

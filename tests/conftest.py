@@ -1,4 +1,5 @@
-"""Shared fixtures: real smoke specimens built once per test session (YADE), and paths.
+"""Shared fixtures: real smoke specimens built once per test session (YADE), the inputs of
+``scoria report`` (``report_inputs``, tests/helpers/report_fixtures.py), and paths.
 
 ``smoke_specimen(sample)`` -> run folder of a smoke specimen of ``sample`` (seed 1, default
 params), built on first use with ``launch.py specimen`` and reused by every test of the session.
@@ -68,3 +69,11 @@ def smoke_specimen(tmp_path_factory):
 
     get.log = lambda sample: cache[sample][1]
     return get
+
+
+@pytest.fixture(scope="session")
+def report_inputs(tmp_path_factory):
+    """The analysed fixture runs, calibration and comparison of tests/helpers/report_fixtures.py
+    (built once per session, ~15 s): a dict of their paths."""
+    from report_fixtures import report_inputs as build
+    return build(tmp_path_factory.mktemp("report_inputs"))

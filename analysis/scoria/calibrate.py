@@ -28,6 +28,7 @@ import os
 import numpy as np
 
 from .errors import ScoriaInputError
+from .io import read_meta
 from .repose import draw_side_view, measure_run
 from .runs import find_run_folders
 
@@ -37,7 +38,7 @@ PAPER_CHOICE = (0.7, 0.6)      # mu_f, mu_r adopted by the paper (section 3)
 def collect(sweep_dir, progress=None):
     """Measure every run of a sweep.
 
-    Returns (runs, excluded): ``runs`` a list of dicts (``run_dir``, ``name``, ``mu_f``,
+    Returns (runs, excluded): ``runs`` a list of dicts (``run_dir``, ``name``, ``profile``, ``mu_f``,
     ``mu_r``, ``seed``, ``angle_deg``, ``ci95``, ``height_diameter_deg``), ``excluded`` a list
     of ``{run_dir, reason}`` for heaps that could not be measured (e.g. flatter than a layer).
     A run whose meta.yaml lacks mu_f or mu_r is bad input (error naming the file).
@@ -60,7 +61,9 @@ def collect(sweep_dir, progress=None):
             if par[key] is None:
                 raise ScoriaInputError(f"{os.path.join(folder, 'meta.yaml')}: no '{key}' "
                                        f"(looked in params.material, effects.rolling_resistance)")
-        runs.append({"run_dir": folder, "name": res["name"], "sample": res["sample"], "mu_f": par["mu_f"], "mu_r": par["mu_r"],
+        profile = read_meta(os.path.join(folder, "meta.yaml")).get("profile")
+        runs.append({"run_dir": folder, "name": res["name"], "sample": res["sample"], "profile": profile,
+                     "mu_f": par["mu_f"], "mu_r": par["mu_r"],
                      "seed": par["seed"], "angle_deg": res["angle_of_repose_deg"],
                      "ci95": res["angle_of_repose_ci95"],
                      "height_diameter_deg": res["angle_of_repose_methods"]["height_diameter"],
@@ -271,6 +274,7 @@ def plot_figure7(cal, path, title=""):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from .atomic import save_figure
+    from .figures import legend_outside
     surf = cal["_surface"]
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     mus_f = cal["swept"]["mu_f"]
@@ -289,9 +293,9 @@ def plot_figure7(cal, path, title=""):
     ax.set_ylabel("angle of repose (deg)")
     ax.set_title(title or "Figure 7: angle of repose vs mu_r (mean of seeds, 95 % CI; lines: fitted surface)",
                  fontsize=9)
-    ax.legend(fontsize=8)
+    legend_outside(ax, fontsize=8)
     fig.tight_layout()
-    save_figure(fig, path, dpi=130)
+    save_figure(fig, path, dpi=130, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -301,6 +305,7 @@ def plot_map(cal, path, title=""):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from .atomic import save_figure
+    from .figures import legend_outside
     F, R, AR, ok = cal["_grid"]
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     cs = ax.contour(F, R, AR, levels=12, colors="0.4", linewidths=0.7)
@@ -321,9 +326,9 @@ def plot_map(cal, path, title=""):
     ax.margins(0.03)
     ax.set_title(title or "fitted AR(mu_f, mu_r) (deg): the consistent set is a strip, not a point\n"
                           "(AR alone cannot separate mu_f and mu_r)", fontsize=8)
-    ax.legend(fontsize=7, loc="best")
+    legend_outside(ax)
     fig.tight_layout()
-    save_figure(fig, path, dpi=130)
+    save_figure(fig, path, dpi=130, bbox_inches="tight")
     plt.close(fig)
 
 

@@ -160,6 +160,7 @@ def residual_figure(result, path, title=""):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from .atomic import save_figure
+    from .figures import legend_outside
     fig, ax = plt.subplots(figsize=(max(6.0, 0.9 * len(result["rows"]) + 3), 4.2))
     ax.axhspan(-2, 2, color="0.9", label="±2σ (measurement ⊕ simulation)")
     ax.axhspan(-1, 1, color="0.8", label="±1σ")
@@ -172,15 +173,16 @@ def residual_figure(result, path, title=""):
         labels.append(r["observable"].replace(" [", "\n["))
     ax.set_xticks(range(len(labels)))
     ax.set_xticklabels(labels, fontsize=7)
+    ax.set_xlim(-0.6, len(labels) - 0.4)            # the first and last points off the frame's edge
     ax.set_ylabel("normalised residual (sim − meas)/σ  [1]")
     ax.set_xlabel("observable [test sample] (curves: points left to right = increasing x)")
     ax.set_title((title + "\n" if title else "") + f"{effects_label(result['effects'])}: "
                  f"χ²/dof = {result['chi2_per_dof']:.3g} (p = {result['p_value']:.2g}); "
                  f"runs {', '.join(result['runs'][:4])}{' …' if len(result['runs']) > 4 else ''}",
                  fontsize=8)
-    ax.legend(fontsize=7, loc="upper right")
+    legend_outside(ax)                              # outside the frame: it hides no point
     fig.tight_layout()
-    save_figure(fig, path, dpi=120)
+    save_figure(fig, path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -192,6 +194,7 @@ def history_record(result, runs, measurements_path):
         "effects": result["effects"], "label": effects_label(result["effects"]),
         "params": runs[0]["params"] if runs else {},
         "runs": result["runs"], "run_dirs": [r["dir"] for r in runs],
+        "profiles": {r["id"]: r.get("profile") for r in runs},
         "chi2": result["chi2"], "dof": result["dof"],
         "chi2_per_dof": result["chi2_per_dof"] if result["dof"] else None,
         "p_value": result["p_value"],

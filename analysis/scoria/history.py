@@ -71,6 +71,7 @@ def history_figure(records, path, title=""):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from .atomic import save_figure
+    from .figures import legend_outside
     n = len(records)
     x = np.arange(1, n + 1)
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(max(6.0, 1.2 * n + 3), 7), sharex=True)
@@ -79,7 +80,7 @@ def history_figure(records, path, title=""):
     a1.axhline(1.0, color="g", ls="--", lw=1, label="χ²/dof = 1 (fit within errors)")
     a1.axhline(2.0, color="orange", ls=":", lw=1, label="χ²/dof = 2")
     a1.set_ylabel("χ² per degree of freedom [1]")
-    a1.legend(fontsize=7)
+    legend_outside(a1)
     names = list(dict.fromkeys(k for r in records for k in r["residuals"]))
     for name in names:
         ys = [rms(r["residuals"][name]) if name in r["residuals"] else np.nan for r in records]
@@ -91,8 +92,9 @@ def history_figure(records, path, title=""):
     a2.set_xticks(x)
     a2.set_xticklabels([f"{i}: {r.get('label', '')}".replace(" + ", "\n+ ") for i, r in zip(x, records)],
                        fontsize=7, rotation=0)
-    a2.legend(fontsize=6, ncol=2)
+    legend_outside(a2, fontsize=6)
+    a2.set_xlim(0.5, n + 0.5)
     a1.set_title(title or "model error record by record", fontsize=9)
     fig.tight_layout()
-    save_figure(fig, path, dpi=120)
+    save_figure(fig, path, dpi=120, bbox_inches="tight")
     plt.close(fig)
