@@ -161,7 +161,7 @@ def residual_figure(result, path, title=""):
     import matplotlib.pyplot as plt
     from .atomic import save_figure
     from .figures import legend_outside
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.9 * len(result["rows"]) + 3), 4.2))
+    fig, ax = plt.subplots(figsize=(max(6.0, 1.4 * len(result["rows"]) + 3), 4.2))
     ax.axhspan(-2, 2, color="0.9", label="±2σ (measurement ⊕ simulation)")
     ax.axhspan(-1, 1, color="0.8", label="±1σ")
     ax.axhline(0, color="k", lw=0.8)

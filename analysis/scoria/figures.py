@@ -40,10 +40,12 @@ def _title(results, what):
 PAPER_STYLE = {"color": "k", "ls": "-.", "lw": 1.2}
 
 
-def legend_outside(ax, **kwargs):
-    """The legend of ``ax`` to the right of its frame, where it can hide no data point."""
-    return ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
-                     fontsize=kwargs.pop("fontsize", 7), **kwargs)
+def legend_outside(ax, below=False, **kwargs):
+    """The legend of ``ax`` outside its frame (to the right, or ``below`` it when another panel is
+    on the right), where it can hide no data point."""
+    where = ({"loc": "upper center", "bbox_to_anchor": (0.5, -0.16)} if below else
+             {"loc": "upper left", "bbox_to_anchor": (1.02, 1.0)})
+    return ax.legend(borderaxespad=0.0, fontsize=kwargs.pop("fontsize", 7), **where, **kwargs)
 
 
 def hidden_points(fig):
@@ -85,10 +87,10 @@ def hidden_points(fig):
     return hidden
 
 
-def _finish(fig, ax, results, what, path):
+def _finish(fig, ax, results, what, path, below=False):
     ax.set_title(_title(results, what), fontsize=9)
     ax.grid(True, alpha=0.3)
-    legend_outside(ax)
+    legend_outside(ax, below=below)
     fig.tight_layout()
     save_figure(fig, path, dpi=120, bbox_inches="tight")
     plt.close(fig)
@@ -238,7 +240,7 @@ def fig13_gamma(results, path, paper=None):
     polar.set_thetamin(-90)
     polar.set_thetamax(90)
     polar.set_title("Gamma(alpha) (-) against alpha (polar; 0 deg = horizontal)", fontsize=8)
-    return _finish(fig, ax, results, "Fig. 13: distribution of contact orientations", path)
+    return _finish(fig, ax, results, "Fig. 13: distribution of contact orientations", path, below=True)
 
 
 def _dmax(r):

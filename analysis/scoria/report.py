@@ -84,7 +84,13 @@ def paper_cell(entry, digits=4, units=""):
     if entry.get("sigma"):
         text += f" ± {entry['sigma']:.2g} (1 sd, ours)"
     u = units or (entry.get("units") if entry.get("units") not in (None, "1") else "")
-    return text + (f" {u}" if u else "") + f" ({' '.join(str(entry.get('source', '')).split())[:140]})"
+    return text + (f" {u}" if u else "") + f" ({_short(entry.get('source', ''))})"
+
+
+def _short(text, n=90):
+    """``text`` on one line, cut after ``n`` characters (the full source is in the paper's files)."""
+    t = " ".join(str(text).split())
+    return t if len(t) <= n else t[:n].rsplit(" ", 1)[0] + " ..."
 
 
 # ----------------------------------------------------------------------------- inputs
