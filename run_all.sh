@@ -114,7 +114,8 @@ main_report() {
     local runs; runs=$(table_runs params/batch/specimens_quick.table)
     # shellcheck disable=SC2086
     scoria compare params/measurements/paper.yaml $runs --out runs/report/compare --no-history
-    local opt=(--calibration runs/report/calibration --compare runs/report/compare)
+    local opt=(--compare runs/report/compare)
+    [ -f runs/report/calibration/calibration.json ] && opt+=(--calibration runs/report/calibration)
     [ -f runs/report/model_error_history.jsonl ] && opt+=(--history runs/report/model_error_history.jsonl)
     # shellcheck disable=SC2086
     scoria report $runs "${opt[@]}" --out runs/report/specimens_quick
