@@ -7,7 +7,10 @@ spheres are clump members), and the ParaView files of YADE's own ``yade.export.V
 ``angular_velocity``; ``VTK_INTERACTIONS``: one line cell per sphere-sphere contact with
 ``normal_force``, ``shear_force`` (N vectors), ``fn``, ``fs`` (N); absent when there is no contact).
 The VTKExporter files are what YADE users open in ParaView (legacy .vtk, 6 significant digits);
-specimen.vtu (XML, 9 digits, radius only) is kept beside them for readers of earlier runs. Only bodies whose shape is a Sphere are exported (clump bodies are
+specimen.vtu (XML, 9 digits, radius only) is kept beside them for readers of earlier runs.
+Cost, measured (yade 2023.02a, quick sample 1 spheres, 4,645 spheres): VTKExporter's spheres
+0.13 s against 0.02 s for specimen.vtu, nothing beside a run of minutes to hours: no reason
+against YADE's own exporter. Only bodies whose shape is a Sphere are exported (clump bodies are
 skipped); contacts between members of one clump are not exported.
 
 Replacement rule (docs/contracts.md, "Run folders"): every file is first written completely into
