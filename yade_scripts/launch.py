@@ -51,7 +51,7 @@ RUN_FOLDER = (
     "(meta.yaml of that kind, or .checkpoint/ of a killed run); anything else (a file, a folder of "
     "other files, another command's run folder, a location that cannot be written) is refused, "
     "before yade starts. The export writes spheres.txt, contacts.csv, wall_contacts.csv, "
-    "meta.yaml, specimen.vtu and YADE's VTKExporter files specimen-{spheres,intrs}-00000000.vtk "
+    "meta.yaml, specimen.vtu and YADE's VTKExporter files specimen-spheres-00000000.vtk and specimen-intrs-00000000.vtk "
     "(members.csv with clumps) and replaces only "
     "these, once the new export is complete; other files in DIR (notes, analysis/) are left alone.",
     "resume: DIR/.checkpoint/ is kept up to date when run.checkpoint_interval_s > 0 "
