@@ -499,6 +499,15 @@ def _gone(pid):
         return True
 
 
+def _gone_soon(*pids, timeout=10.0):
+    """Every pid gone within ``timeout`` s: a signalled child may take a moment to die on a busy
+    machine (the launcher itself has already returned)."""
+    t0 = time.time()
+    while not all(_gone(p) for p in pids) and time.time() - t0 < timeout:
+        time.sleep(0.05)
+    return all(_gone(p) for p in pids)
+
+
 @pytest.mark.parametrize("kept", ["checkpoint", "nothing", "export"])
 def test_ctrl_c_exits_130_with_one_line_saying_what_was_kept(env, kept):
     tree, run = env
@@ -524,7 +533,7 @@ def test_ctrl_c_exits_130_with_one_line_saying_what_was_kept(env, kept):
         assert "nothing was exported" in last
         assert not (tree / "run").exists(), "the empty folder the launcher made is taken back"
         assert tree_hash(tree) == before
-    assert _gone(child), "yade was stopped"
+    assert _gone_soon(child), "yade was stopped"
     # the child ran with SIGINT ignored: yade cannot print a KeyboardInterrupt traceback
     assert json.loads(run.log.read_text().splitlines()[0])["sigint_ignored"] is True
 
@@ -535,7 +544,7 @@ def test_sigterm_stops_the_run_too(env):
                                        sig=signal.SIGTERM)
     assert code == 143 and "Traceback" not in err
     assert [ln for ln in err.splitlines() if ln.strip()][-1].startswith("terminated: ")
-    assert _gone(child)
+    assert _gone_soon(child)
 
 
 def test_ctrl_c_stops_a_batch_and_its_jobs(env):
@@ -548,10 +557,7 @@ def test_ctrl_c_stops_a_batch_and_its_jobs(env):
     last = [ln for ln in err.splitlines() if ln.strip()][-1]
     assert last.startswith("interrupted: every job stopped") and "0 of 1" in last
     job = int(spawn.read_text())
-    t0 = time.time()
-    while not (_gone(child) and _gone(job)) and time.time() - t0 < 10:
-        time.sleep(0.05)
-    assert _gone(child) and _gone(job), "yade-batch and its jobs were stopped"
+    assert _gone_soon(child, job), "yade-batch and its jobs were stopped"
 
 
 # ----------------------------------------------------------------------------- 4. --help
