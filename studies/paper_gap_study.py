@@ -17,8 +17,8 @@ The coordination-number definition is not a simulation: the paper's N_c is compa
 suite's definitions (cmc sphere-sphere, without rattlers, with walls, all spheres) through a variant
 of the measurements file per definition (OUT/meas_<definition>.yaml).
 
-Then the loop's fix: the best candidate at its fitted strength (seeds 1-4), compared again; the
-history records both comparisons. Results for the reader (diagnoses, compares, history, figures,
+Then the loop's fix: the best candidate of the first N_c reading whose diagnosis is a confident
+match, at its fitted strength (seeds 1-4), compared again; the history records both comparisons. Results for the reader (diagnoses, compares, history, figures,
 the plan table, summary.json) are copied to --results.
 
 Run (one simulation at a time by default: SCORIA_LOOP_JOBS=1; resumable, finished runs reused):
@@ -114,7 +114,11 @@ def main(argv=None):
                                           "--runs", *plan, "--out", dj, *_cands(COLLECT))
         with open(dj) as fh:
             diag[name] = json.load(fh)
-    top = diag["coordination_number"]["candidates"][0]
+    # the loop's rule: a fix only on a confident match. The paper does not define its N_c, so the
+    # first reading (in NC_DEFINITIONS order) whose diagnosis is a match gives the fix
+    matched = [n for n in NC_DEFINITIONS if diag[n]["verdict"] == "match"]
+    fix_from = matched[0] if matched else NC_DEFINITIONS[0]
+    top = diag[fix_from]["candidates"][0]
     sets = [f"{k}={v}" for k, v in top["context"].items()]
     sets.append(f"{top['key']}={top['level'] if top['kind'] == 'categorical' else format(top['strength'], '.3g')}")
     fixed = pool([(os.path.join(runs, f"fixed-{'+'.join(sets)}-seed{s}"),
@@ -124,7 +128,7 @@ def main(argv=None):
                                    os.path.join(out, "compare_fixed"), "--history", hist)
     text["history"] = scoria("history", hist, "--figure", os.path.join(out, "history.png"))
     summary = {"profile": a.profile, "seeds": list(SEEDS), "only": ONLY, "candidates": CANDIDATES,
-               "fix": sets, "n_simulations": len(base) + len(plan) + len(fixed),
+               "fix": sets, "fix_from": fix_from, "fix_verdict": diag[fix_from]["verdict"], "n_simulations": len(base) + len(plan) + len(fixed),
                "verdicts": {n: {"verdict": d["verdict"], "message": d["message"],
                                 "baseline_chi2_per_dof": d["baseline"]["chi2_per_dof"],
                                 "ranking": [(c["candidate"], round(c["chi2_per_dof"], 3), c["p_value"],

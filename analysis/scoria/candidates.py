@@ -308,6 +308,25 @@ def neutral_of(c, base_run):
     return float(v) if _is_number(v) else None
 
 
+def strength_bounds(c, neutral):
+    """Physical range ``(lo, hi)`` (None = open) of candidate ``c``'s strength: its effect
+    parameter's range, else >= 0 when every level (and the neutral) is >= 0, else None.
+
+    >>> strength_bounds(parse_candidate("rolling_resistance.mu_r=0.1,0.3")[0], 0.6)
+    (0.0, 1.5)
+    >>> strength_bounds(parse_candidate("material.mu_f=0.4,0.55")[0], 0.7)
+    (0.0, None)
+    """
+    if c.kind == "categorical":
+        return None
+    effect = c.effect
+    if effect and c.key.split(".", 1)[1] in PARAM_RANGES.get(effect, {}):
+        return tuple(float(v) for v in PARAM_RANGES[effect][c.key.split(".", 1)[1]])
+    if all(v >= 0 for v in c.levels) and (neutral is None or neutral >= 0):
+        return (0.0, None)
+    return None
+
+
 def check_candidates(candidates, baseline_runs):
     """Refuse, before any plan is written or any run collected, a candidate the baseline cannot
     take: a params key (not an effect's) the baseline's params do not have, a numeric key whose

@@ -179,13 +179,14 @@ def _band_terms(lo, hi, var, meas, sigma):
     return _chi2_terms(np.clip(meas, lo, hi), var, meas, sigma)
 
 
-def fit_candidate(model, meas, sigma, mode="anchored"):
+def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
     """Best strength of one candidate: dict with ``strength``, ``strength_sigma``, ``interval``,
     ``chi2``, ``terms`` (per point), ``at_edge`` (the interval touches the explored range).
 
     ``mode``: "anchored" (the baseline is the strength s0: extrapolate away from it),
-    "unanchored" (a candidate with context, fitted to its own runs: extrapolate both ways, not
-    across zero when every level is >= 0) or "categorical" (judged at its level, s = 1, only)."""
+    "unanchored" (a candidate with context, fitted to its own runs: extrapolate both ways) or
+    "categorical" (judged at its level, s = 1, only). ``bounds`` (lo, hi), either None: the
+    physical range the search never leaves (an effect's range; >= 0 for a key whose values are)."""
     lo, hi = model.range
     # Allow a modest extrapolation (EXTRAPOLATE x the explored span) beyond the strength farthest
     # from "effect absent", so a truth just past the plan's largest strength is still found.
@@ -193,11 +194,14 @@ def fit_candidate(model, meas, sigma, mode="anchored"):
         lo = hi = 1.0
     elif mode == "unanchored":
         span = hi - lo
-        lo, hi = (max(lo - EXTRAPOLATE * span, 0.0) if lo >= 0 else lo - EXTRAPOLATE * span), hi + EXTRAPOLATE * span
+        lo, hi = lo - EXTRAPOLATE * span, hi + EXTRAPOLATE * span
     elif abs(hi - model.s0) >= abs(lo - model.s0):
         hi = hi + EXTRAPOLATE * (hi - lo)
     else:
         lo = lo - EXTRAPOLATE * (hi - lo)
+    if bounds is not None and mode != "categorical":
+        lo = lo if bounds[0] is None else max(lo, bounds[0])
+        hi = hi if bounds[1] is None else min(hi, bounds[1])
     grid = np.linspace(lo, hi, GRID_POINTS if hi > lo else 1)
     chi = np.array([_band_terms(*model.band(s), meas, sigma).sum() for s in grid])
     # a band can make chi2 flat over a stretch: the best strength is the middle of the minima
@@ -225,7 +229,7 @@ def fit_candidate(model, meas, sigma, mode="anchored"):
 
 
 def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observable_of=None,
-                    extra=None, categorical=()):
+                    extra=None, categorical=(), bounds=None):
     """Rank candidate effects by how well each explains the measurements (see module doc).
 
     Parameters
@@ -237,6 +241,7 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
     neutral : {name: s0}, the strength of each candidate at which it equals the baseline (None:
         the baseline is not on the candidate's curve, which is fitted to its own runs).
     categorical : names of on/off candidates: their runs are at s = 1 (neutral 0), judged there.
+    bounds : {name: (lo, hi)} physical ranges of the strengths (None ends: open), see fit_candidate.
     observable_of : list of J observable names (groups points into observables for the
         fixes/worsens lists; default = labels).
     extra : optional (labels_x, baseline_x (n, K), {name: [(s, x[K])]}) of observables the runs
@@ -264,7 +269,7 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
         else:
             mode = "categorical" if name in categorical else "anchored"
             model = ResponseModel([(float(s0), y) for y in baseline] + list(pts), float(s0), b_scatter)
-        fit = fit_candidate(model, meas, sigma, mode)
+        fit = fit_candidate(model, meas, sigma, mode, (bounds or {}).get(name))
         fixes, worsens = [], []
         for obs in dict.fromkeys(observable_of):
             idx = [j for j in range(J) if observable_of[j] == obs]
@@ -355,8 +360,9 @@ def _separating(a, b, labels, sigma, extra, neutral):
                 m = (ResponseModel(pts, min(p[0] for p in pts), scat) if s0 is None else
                      ResponseModel([(float(s0), y) for y in xbase] + pts, float(s0), scat))
                 preds.append(m.predict(r["strength"]))
-            dx = np.abs(preds[0][0] - preds[1][0]) / np.sqrt(np.maximum(
-                m.scatter ** 2 + preds[0][1] + preds[1][1], 1e-300))
+            var = m.scatter ** 2 + preds[0][1] + preds[1][1]
+            # an observable without seed scatter (a model input such as Gs) separates nothing
+            dx = np.where(var > 0, np.abs(preds[0][0] - preds[1][0]) / np.sqrt(np.maximum(var, 1e-300)), 0.0)
             k = int(np.argmax(dx))
             if dx[k] > best["in_sigma"]:
                 best = {"observable": xlabels[k] + " (not measured yet)",
@@ -413,11 +419,12 @@ def _vector(observables, row):
 
 
 def _extra_vector(row, measured):
-    """Scalars the runs produce that are not measured: labels and values (for 'separating')."""
+    """Catalogue scalars the runs produce that are not measured: labels and values (for
+    'separating'; bookkeeping numbers of the analysis JSON, e.g. Monte Carlo point counts, are no
+    measurement)."""
     labels, values = [], []
     for r in row:
-        for k, v in sorted({**r["extra"], **{a: b for a, b in r["values"].items()
-                                             if not isinstance(b, tuple)}}.items()):
+        for k, v in sorted({a: b for a, b in r["values"].items() if not isinstance(b, tuple)}.items()):
             lab = f"{k} [{r['kind']} {r['sample']}]"
             if lab not in measured:
                 labels.append(lab)
@@ -473,7 +480,7 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
     Every test and sample measured counts in one chi^2; each candidate's ``evidence`` says how
     much each (test, sample) contributed, ``carried_by`` the one that contributed most.
     """
-    from .candidates import candidates_of, default_candidates, model_diff, neutral_of
+    from .candidates import candidates_of, default_candidates, model_diff, neutral_of, strength_bounds
     from .errors import ScoriaInputError
     base_of = _baseline_of(baseline_runs)
     base_fx = baseline_runs[0]["effects"]
@@ -528,7 +535,8 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
     result = diagnose_arrays(meas, sigma, labels, np.array([v[0] for v in bvecs]), cands, neutral,
                              observable_of=names,
                              extra=(xlabels, xbase, xcands) if xlabels and len(xbase) else None,
-                             categorical={n for n in cands if of_name[n].kind == "categorical"})
+                             categorical={n for n in cands if of_name[n].kind == "categorical"},
+                             bounds={n: strength_bounds(of_name[n], neutral[n]) for n in cands})
     for r in result["candidates"]:
         c = of_name[r["candidate"]]
         r.update(key=c.key, param=c.key.split(".", 1)[1] if c.kind == "effect" else c.key,

@@ -243,3 +243,22 @@ def test_only_restricts_the_measurements_and_names_a_missing_one(tmp_path):
                      "--only", "porosity,angle_of_repose_deg")
     assert res.returncode == 2 and "--only angle_of_repose_deg" in res.stderr and str(meas) in res.stderr
     assert not os.path.exists(tmp_path / "plan")
+
+
+def test_fitted_strength_stays_inside_the_physical_range(tmp_path):
+    """Data beyond mu_r = 0 (the baseline's 0.6 weakened): the fit stops at 0, never below."""
+    rng = np.random.default_rng(9)
+
+    def run(name, mu_r, seed):
+        return make_run(tmp_path / "runs", name, seed=seed, params=PARAMS,
+                        effects={"rolling_resistance": {"mu_r": mu_r}},
+                        values={"porosity": 0.40 + 0.05 * mu_r + rng.normal(0, 0.002)})
+    base = [run(f"b{s}", 0.6, s) for s in (1, 2, 3, 4)]
+    plan = [run(f"r{m:g}-{s}", m, s) for m in (0.1, 0.3) for s in (1, 2, 3, 4)]
+    meas = _meas(tmp_path, [_spec("porosity", 0.40 - 0.05 * 0.2, 0.003)])    # as if mu_r = -0.2
+    out = str(tmp_path / "d.json")
+    res = run_scoria("diagnose", meas, "--baseline", *base, "--runs", *plan, "--out", out,
+                     "--candidate", "rolling_resistance.mu_r=0.1,0.3")
+    assert res.returncode == 0, res.stderr
+    top = json.load(open(out))["candidates"][0]
+    assert top["strength"] == 0.0 and top["at_edge"] and top["interval"][0] == 0.0
