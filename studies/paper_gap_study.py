@@ -105,9 +105,7 @@ def main(argv=None):
     hist = os.path.join(out, "history.jsonl")
     if os.path.exists(hist):
         os.remove(hist)                       # a resumed study rebuilds its history
-    text = {"compare_baseline": scoria("compare", PAPER, "--only", ONLY, *base, "--out",
-                                       os.path.join(out, "compare_baseline"), "--history", hist)}
-    diag = {}
+    text, diag = {}, {}
     for name, path in meas.items():
         dj = os.path.join(out, f"diagnosis_{name}.json")
         text[f"diagnose_{name}"] = scoria("diagnose", path, "--only", f"porosity,{name}", "--baseline", *base,
@@ -124,8 +122,11 @@ def main(argv=None):
     fixed = pool([(os.path.join(runs, f"fixed-{'+'.join(sets)}-seed{s}"),
                    ["--seed", str(s)] + [x for v in sets for x in ("--set", v)]) for s in SEEDS],
                  a.profile, progress=True)
-    text["compare_fixed"] = scoria("compare", PAPER, "--only", ONLY, *fixed, "--out",
-                                   os.path.join(out, "compare_fixed"), "--history", hist)
+    # before and after, on the reading of N_c the fix came from (the same measurements both times)
+    only = f"porosity,{fix_from}"
+    for name, dirs in (("compare_baseline", base), ("compare_fixed", fixed)):
+        text[name] = scoria("compare", meas[fix_from], "--only", only, *dirs, "--out",
+                            os.path.join(out, name), "--history", hist)
     text["history"] = scoria("history", hist, "--figure", os.path.join(out, "history.png"))
     summary = {"profile": a.profile, "seeds": list(SEEDS), "only": ONLY, "candidates": CANDIDATES,
                "fix": sets, "fix_from": fix_from, "fix_verdict": diag[fix_from]["verdict"], "n_simulations": len(base) + len(plan) + len(fixed),
