@@ -279,8 +279,9 @@ def synthetic_cone(angle_deg, base_radius, grain_radius, seed=0, spread=0.3, flo
     return c, r[inside]
 
 
-def measure_run(run_dir, n_sectors=8):
-    """Angle of repose of an exported repose run folder (``spheres.txt`` + ``meta.yaml``).
+def measure_run(run_dir, n_sectors=8, spheres=None):
+    """Angle of repose of an exported repose run folder (``spheres.txt`` + ``meta.yaml``);
+    ``spheres`` = ``(centres, radii)`` already read from its spheres.txt (else read here).
 
     The floor height is ``meta.repose.floor_z`` (else ``meta.domain.min[2]``, else the
     lowest sphere bottom); the axis is ``meta.repose.axis_xy`` (the cylinder axis) when
@@ -297,7 +298,7 @@ def measure_run(run_dir, n_sectors=8):
     meta_path = os.path.join(run_dir, "meta.yaml")
     meta = read_meta(meta_path)
     check_heap(meta, meta_path)
-    centres, radii = read_spheres(os.path.join(run_dir, "spheres.txt"))
+    centres, radii = spheres if spheres is not None else read_spheres(os.path.join(run_dir, "spheres.txt"))
     rep = meta.get("repose") or {}
     if not isinstance(rep, dict):
         raise ScoriaInputError(f"{meta_path}: field 'repose' must be a mapping")

@@ -37,10 +37,10 @@ def run(args):
     check_folder(out, "repose", inputs=[args.run_dir])                 # before any work
     meta_path = os.path.join(args.run_dir, "meta.yaml")
     check_heap(read_meta(meta_path), meta_path)
-    res = measure_run(args.run_dir, n_sectors=args.sectors)
     from ..io import read_spheres
     from ..repose import plot_heap
-    centres, radii = read_spheres(os.path.join(args.run_dir, "spheres.txt"))
+    centres, radii = read_spheres(os.path.join(args.run_dir, "spheres.txt"))    # once: angle and figure
+    res = measure_run(args.run_dir, n_sectors=args.sectors, spheres=(centres, radii))
     with staged_folder(out, "repose", inputs=[args.run_dir]) as tmp:
         write_json(os.path.join(tmp, "analysis.json"), res)
         plot_heap(centres, radii, res, os.path.join(tmp, "heap.png"),
