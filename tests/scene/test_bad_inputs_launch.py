@@ -479,8 +479,11 @@ def _interrupt(env, args, extra_env, sig=signal.SIGINT):
     e = dict(os.environ, FAKE_LOG=str(run.log), FAKE_MODE="sleep", FAKE_READY=str(ready),
              SCORIA_RUNS=str(tree / "runs"), **extra_env)
     cmd = [SYSTEM_PYTHON, LAUNCH, *args]
+    # as from a terminal: SIGINT at its default even when pytest itself was started with it ignored
+    # (a background job of a non-interactive shell is; Python then keeps it ignored in children)
     proc = subprocess.Popen(cmd, cwd=str(tree), env=e, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, start_new_session=True)
+                            text=True, start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     t0 = time.time()
     while not ready.exists() and time.time() - t0 < 30 and proc.poll() is None:
         time.sleep(0.05)
