@@ -47,6 +47,31 @@ def effects_label(effects):
     return " + ".join(parts)
 
 
+def model_label(effects, params=None):
+    """:func:`effects_label` plus the model choices outside the effects that a run's params make
+    (today the specimen preparation when it is not plain gravity deposition), so a history shows
+    a preparation change as a change of model.
+
+    >>> model_label({}, {"preparation": {"method": "fill_then_switch", "fill_mu_f": 0.15, "fill_mu_r": 0.0}})
+    'bare linear contact + preparation fill_then_switch(fill_mu_f=0.15, fill_mu_r=0)'
+    """
+    label = effects_label(effects)
+    prep = (params or {}).get("preparation") if isinstance(params, dict) else None
+    if isinstance(prep, dict) and prep.get("method") not in (None, "gravity"):
+        args = ", ".join(f"{k}={prep[k]:g}" for k in sorted(prep) if k.startswith(prep["method"].split("_")[0] + "_")
+                         and isinstance(prep[k], (int, float)))
+        label += f" + preparation {prep['method']}" + (f"({args})" if args else "")
+    return label
+
+
+def record_label(record):
+    """The model label of a history record, rebuilt from its effects and params when it has them
+    (records written before the label showed the preparation get it too)."""
+    if "effects" in record:
+        return model_label(record.get("effects") or {}, record.get("params"))
+    return record.get("label", "")
+
+
 def _localise(name, x, r, x_units):
     """Sentences naming the stretches of a curve where |r| > R_LOCAL."""
     xk = CURVES[name][0]
@@ -191,7 +216,7 @@ def history_record(result, runs, measurements_path):
     return {
         "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "measurements": os.path.abspath(measurements_path) if measurements_path else "",
-        "effects": result["effects"], "label": effects_label(result["effects"]),
+        "effects": result["effects"], "label": model_label(result["effects"], runs[0]["params"] if runs else None),
         "params": runs[0]["params"] if runs else {},
         "runs": result["runs"], "run_dirs": [r["dir"] for r in runs],
         "profiles": {r["id"]: r.get("profile") for r in runs},

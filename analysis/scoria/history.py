@@ -65,6 +65,16 @@ def rms(residual):
     return float(np.sqrt(np.mean(r ** 2)))
 
 
+def _tick(i, record):
+    """Tick label of record ``i``: its model (effects and, from its params, the preparation),
+    one part per line, each wrapped to ~24 characters so neighbouring labels do not overlap."""
+    import textwrap
+    from .compare import record_label
+    label = record_label(record)
+    parts = [textwrap.fill(p, 24) for p in label.split(" + ")]
+    return f"{i}: " + "\n+ ".join(parts)
+
+
 def history_figure(records, path, title=""):
     """Two panels: chi^2/dof per record (log scale) and |residual| (rms for curves) per observable."""
     import matplotlib
@@ -88,10 +98,9 @@ def history_figure(records, path, title=""):
     a2.axhspan(0, 1, color="0.85", label="|r| < 1σ")
     a2.axhline(2.0, color="0.5", ls=":", lw=1)
     a2.set_ylabel("|normalised residual| (rms over a curve) [σ]")
-    a2.set_xlabel("history record (effect set)")
+    a2.set_xlabel("history record (model: effects, preparation)")
     a2.set_xticks(x)
-    a2.set_xticklabels([f"{i}: {r.get('label', '')}".replace(" + ", "\n+ ") for i, r in zip(x, records)],
-                       fontsize=7, rotation=0)
+    a2.set_xticklabels([_tick(i, r) for i, r in zip(x, records)], fontsize=7, rotation=0)
     legend_outside(a2, fontsize=6)
     a2.set_xlim(0.5, n + 0.5)
     a1.set_title(title or "model error record by record", fontsize=9)

@@ -29,6 +29,7 @@ import os
 
 import numpy as np
 
+from .compare import record_label
 from .document import Badge
 from .errors import ScoriaInputError
 from .io import read_meta
@@ -551,7 +552,7 @@ def _loop(paper, cmp_, diag, history, figures):
         blocks.append(("missing", "No diagnosis was given (--diagnose).",
                        "scoria diagnose MEASUREMENTS --plan DIR ... then scoria diagnose MEASUREMENTS --runs ... --out diagnosis.json"))
     if history:
-        rows = [[str(i), rec.get("date", ""), rec.get("label", ""), fmt(rec.get("chi2_per_dof"), 3), str(rec.get("dof", "?")),
+        rows = [[str(i), rec.get("date", ""), record_label(rec), fmt(rec.get("chi2_per_dof"), 3), str(rec.get("dof", "?")),
                  Badge("+".join(sorted({str(v or "unknown") for v in (rec.get("profiles") or {}).values()})) or "unknown")]
                 for i, rec in enumerate(history, 1)]
         blocks.append(("table", "history-table", ["record", "date", "effect set", "chi2/dof", "dof", "profile"], rows))

@@ -10,6 +10,7 @@ them) and returns a string or a list of lines; none reads or writes a file.
 import numpy as np
 
 from .compare import P_FAIL, effects_label
+from .compare import record_label
 from .diagnose import P_ACCEPT
 
 
@@ -158,7 +159,7 @@ def history_summary(records):
         c = rec["chi2_per_dof"]
         out.append(f"{i:>3}  {rec.get('date', ''):<25} chi2/dof = "
                    f"{'n/a' if c is None else format(c, '.3g'):>8} (dof {rec.get('dof', '?')})  "
-                   f"{rec.get('label', '')}  runs: {', '.join(rec.get('runs', [])[:4])}")
+                   f"{record_label(rec)}  runs: {', '.join(rec.get('runs', [])[:4])}")
     return out
 
 

@@ -262,3 +262,19 @@ def test_fitted_strength_stays_inside_the_physical_range(tmp_path):
     assert res.returncode == 0, res.stderr
     top = json.load(open(out))["candidates"][0]
     assert top["strength"] == 0.0 and top["at_edge"] and top["interval"][0] == 0.0
+
+
+def test_history_names_a_preparation_change_as_a_model_change(tmp_path):
+    """Two records with the same effects but another preparation: the history tells them apart."""
+    hist = str(tmp_path / "h.jsonl")
+    meas = _meas(tmp_path, [_spec("porosity", 0.39, 0.01)])
+    for name, method in (("g", "gravity"), ("f", "fill_then_switch")):
+        runs = [make_run(tmp_path / "runs", f"{name}{s}", seed=s, values={"porosity": 0.4},
+                         params=_params(**{"preparation.method": method, "preparation.fill_mu_f": 0.15}))
+                for s in (1, 2)]
+        res = run_scoria("compare", meas, *runs, "--out", str(tmp_path / f"cmp_{name}"), "--history", hist)
+        assert res.returncode == 0, res.stderr
+    res = run_scoria("history", hist, "--figure", str(tmp_path / "h.png"))
+    lines = [ln for ln in res.stdout.splitlines() if "chi2/dof" in ln]
+    assert "preparation" not in lines[0]
+    assert "+ preparation fill_then_switch(fill_mu_f=0.15, fill_mu_r=0)" in lines[1]
