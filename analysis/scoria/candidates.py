@@ -69,10 +69,6 @@ PARAM_RANGES = {name: {p: tuple(m["range"]) for p, m in EFFECTS[name]["params"].
                 for name in LIBRARY}
 
 
-def _effects():
-    return EFFECTS, LIBRARY, PARAM_RANGES
-
-
 def neutral_strength(effect, param, base_effects, base_params):
     """Strength of ``effect.param`` at which the baseline is unchanged: the baseline's own value if
     it has the effect, else the LIBRARY neutral (a number or a dotted params key), else 0."""
@@ -105,7 +101,7 @@ class Candidate(NamedTuple):
     def effect(self):
         """The effect the key belongs to (its first part, when that is a library effect), else None."""
         head = self.key.split(".", 1)[0]
-        return head if head in _effects()[0] else None
+        return head if head in EFFECTS else None
 
     def column_values(self, level):
         """{table column: value} of a run of this candidate at ``level``."""
@@ -147,7 +143,7 @@ def parse_candidate(text):
     >>> [c.name for c in parse_candidate("rolling_resistance.radius=pfc_effective,yade_min")]
     ['rolling_resistance.radius=pfc_effective', 'rolling_resistance.radius=yade_min']
     """
-    effects, library, ranges = _effects()
+    effects, library, ranges = EFFECTS, LIBRARY, PARAM_RANGES
     head, *ctx_parts = text.split("@")
     key, eq, vals = head.partition("=")
     if not _KEY.match(key):
@@ -217,7 +213,7 @@ def parse_candidate(text):
 
 def default_candidates(base_effects):
     """The library's effects that the baseline lacks, each at its plan strengths."""
-    return [c for name in _effects()[1] if name not in base_effects for c in parse_candidate(name)]
+    return [c for name in LIBRARY if name not in base_effects for c in parse_candidate(name)]
 
 
 def model_settings(run):
@@ -336,7 +332,7 @@ def check_candidates(candidates, baseline_runs):
         keys = [c.key, *c.context]
         for k in keys:
             head = k.split(".", 1)[0]
-            if head not in _effects()[0] and k not in settings:
+            if head not in EFFECTS and k not in settings:
                 sections = sorted({s.split(".", 1)[0] for s in settings if "." in s})
                 raise ScoriaInputError(f"--candidate {c.name}: '{k}' is not a key of the baseline's params "
                                        f"({baseline_runs[0]['dir']}/meta.yaml; sections: {', '.join(sections)})")

@@ -76,8 +76,7 @@ def _check_observables(doc, path):
 
 def load_observables(run_dir):
     """Observables of one run folder: a dict with ``id``, ``dir``, ``kind``, ``sample``, ``seed``,
-    ``effects``, ``params``, ``values`` {name: scalar or (x, y)}, ``sigmas`` {name: MC sigma},
-    ``extra`` {other numeric analysis fields}.
+    ``effects``, ``params``, ``values`` {name: scalar or (x, y)}, ``sigmas`` {name: MC sigma}.
 
     Reads ``meta.yaml`` and the analysis JSON (``analysis/analysis.json``, ``repose/analysis.json``;
     see ``ANALYSIS_FILES``) written by ``scoria analyze`` / ``scoria repose``.
@@ -98,7 +97,7 @@ def load_observables(run_dir):
         raise ScoriaInputError(
             f"{run_dir}: no analysis JSON ({', '.join(ANALYSIS_FILES)}); run "
             f"'scoria {'repose' if meta['kind'] == 'repose' else 'analyze'} {run_dir}' first")
-    values, sigmas, extra = {}, {}, {}
+    values, sigmas = {}, {}
     whole = analysis.get("coordination_all")
     if isinstance(whole, dict) and isinstance(whole.get("coordination_number"), (int, float)):
         values["coordination_number_all"] = float(whole["coordination_number"])
@@ -108,12 +107,9 @@ def load_observables(run_dir):
             xk, yk = CURVES[key][:2]
             if isinstance(val.get(xk), list) and isinstance(val.get(yk), list) and val[xk]:
                 values[key] = (val[xk], val[yk])
-        elif is_finite_number(val):
-            if key in SCALARS:
-                values[key] = float(val)
-                sigmas[key] = _sigma_from(analysis, key)
-            elif not key.endswith("_sigma"):
-                extra[key] = float(val)
+        elif is_finite_number(val) and key in SCALARS:
+            values[key] = float(val)
+            sigmas[key] = _sigma_from(analysis, key)
     params = meta.get("params") or {}
     material = (params.get("material") or {}) if isinstance(params, dict) else {}
     gs = material.get("Gs", material["density"] / 1000.0 if isinstance(material.get("density"), (int, float)) else None)
@@ -124,7 +120,7 @@ def load_observables(run_dir):
             "dir": os.path.abspath(run_dir), "kind": meta["kind"], "sample": meta["sample"],
             "seed": meta.get("seed"), "profile": meta.get("profile"),
             "effects": meta.get("effects") or {}, "params": params,
-            "values": values, "sigmas": sigmas, "extra": extra}
+            "values": values, "sigmas": sigmas}
 
 
 def load_all(run_dirs):
