@@ -93,6 +93,9 @@ def test_options_map_to_one_array_of_the_rows_not_done(tmp_path):
     assert res.returncode == 0 and "1 of 4 rows (1 done, 2 still queued)" in res.stdout, res.stdout
     assert (tools / "submitted.sbatch").read_text().count("--array=6\n") == 1
     (folder / ".slurm" / "d.exit").unlink()
+    (tools / "queue").write_text("42|3|RUNNING\n42|5|PENDING\n")
+    res = run("--status")       # started, left the queue, no exit marker: killed outright (kill -9)
+    assert "failed   d  line 6: task 42_6 started on n1 and ended without an exit marker" in res.stdout
     (tools / "queue").write_text("42|3|RUNNING\n42|5|PENDING\n42|6|RUNNING\n")
     res = run("--slurm")
     assert res.returncode == 0 and "nothing to do: 1 of 4 rows done, 3 pending or running" in res.stderr

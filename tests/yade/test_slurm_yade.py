@@ -101,7 +101,9 @@ def _fake_done_row(table, line, run):
 
 
 #: A yade that ignores SIGTERM (as a process stuck in a long step would): slurm's SIGKILL after
-#: KillWait ends it and the task wrapper, so the row is left with a start and no exit marker.
+#: KillWait ends it and the task wrapper. Which of the two slurm kills first differs between
+#: machines (no cgroups here); the wrapper records the SIGTERM (143) before waiting, so the row
+#: reads the same either way.
 STUBBORN_YADE = """#!/bin/sh
 trap '' TERM
 echo "stubborn yade $*"
@@ -222,12 +224,13 @@ def test_array_runs_rows_as_the_local_batch_does_and_resubmits_only_what_failed(
 
 
 def test_time_limit_kill_leaves_a_failed_row_to_resubmit(cluster, time_limited):
-    """SIGTERM at the limit, SIGKILL after KillWait: no exit marker, the row is failed."""
+    """SIGTERM at the limit, SIGKILL after KillWait: the row is failed, exit 143 (time limit)."""
     tmp, table, job = time_limited
     res = _batch(cluster, tmp, str(table), "--wait", "--poll", "2", timeout=240)
     assert res.returncode == 1 and _states(res) == {"forever": "failed"}, res.stdout + res.stderr
-    assert "without an exit marker (SIGKILL: time limit" in res.stdout
+    assert f"task {job}_3 exit 143 (SIGTERM: time limit or scancel)" in res.stdout, res.stdout
     folder = tmp / "runs" / "specimens_tl"
     assert "DUE TO TIME LIMIT" in (folder / ".slurm" / f"{job}_3.out").read_text()
-    assert (folder / ".slurm" / "forever.started").exists() and not (folder / ".slurm" / "forever.exit").exists()
+    assert (folder / ".slurm" / "forever.started").exists()
+    assert (folder / ".slurm" / "forever.exit").read_text().startswith(f"status=143 job={job}_3 ")
     assert "stubborn yade -j1 -n -x" in (folder / "specimen.py.forever.log").read_text()

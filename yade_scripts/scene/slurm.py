@@ -24,8 +24,8 @@ Files written (all below the table's runs folder, which the nodes must share wit
 A row's state (``row_states``), without sacct/slurmdbd: ``done`` = exported with the params the
 table resolves to now; else the row's latest submission decides: ``pending`` / ``running``
 while ``squeue`` lists its task; then the markers of that job: an exit status other than 0,
-or a start without an exit (SIGKILL after a time limit, a node failure), or neither (cancelled
-before it started) is ``failed``; never submitted, or exit 0 without an export with these
+or a start without an exit (a SIGKILL with no SIGTERM before it, a node failure), or neither
+(cancelled before it started) is ``failed``; never submitted, or exit 0 without an export with these
 params, is ``missing``. A resubmission runs the failed and missing rows only; a row killed at
 its time limit resumes from its checkpoint (slurm sends SIGTERM, then SIGKILL after KillWait:
 yade dies at once and the atomically written checkpoint stays).
@@ -287,7 +287,7 @@ def row_states(folder, command, resolved, queued=None):
                     detail = f"task {task} exit {code}" + (f" ({EXIT_MEANING[code]})" if code in EXIT_MEANING else "")
             elif started.get("job") == task:
                 state, detail = "failed", (f"task {task} started on {started.get('host', '?')} and ended "
-                                           "without an exit marker (SIGKILL: time limit, node failure)")
+                                           "without an exit marker (SIGKILL: kill -9, node failure)")
             else:
                 state, detail = "failed", f"task {task} left the queue without starting (cancelled?)"
             detail += resume
@@ -474,8 +474,9 @@ def run_task(table_path, line, description, command, threads, yade="yade"):
     Writes the ``started`` marker, checks the row still has ``description``, runs ``yade -jN -n -x
     SCRIPT`` with ``YADE_BATCH=table:line`` in the runs folder, output to the row's log (anew, as
     yade-batch does), appends yade-batch's JOB SUMMARY, writes the ``exit`` marker. SIGTERM (a
-    time limit, scancel) is passed to yade (slurm signals it too) and recorded as status 143;
-    SIGKILL leaves the started marker alone, which row_states reads as a failure.
+    time limit, scancel) is recorded at once as status 143, then passed to yade (slurm signals
+    it too); a SIGKILL without a SIGTERM before it (kill -9, a node failure) leaves the started
+    marker alone, which row_states reads as a failure.
     """
     folder = os.path.dirname(table.run_folder(ROOT, table_path, "x"))
     task = f"{os.environ.get('SLURM_ARRAY_JOB_ID', '?')}_{line}"
@@ -491,6 +492,10 @@ def run_task(table_path, line, description, command, threads, yade="yade"):
     cmd = [yade, f"-j{threads}", "-n", "-x", script]
     env = dict(os.environ, YADE_BATCH=f"{table_path}:{line}", DISPLAY="")
     t0, how = time.time(), "exited"
+
+    def exit_marker(status, how):
+        _write_atomic(marker(folder, description, "exit"),
+                      f"status={status} job={task} host={host} finished={_now()} how={how.split()[0]}\n")
     try:
         row = table.parse_table(table_path).get(int(line), {})
     except table.TableError as exc:
@@ -512,6 +517,10 @@ def run_task(table_path, line, description, command, threads, yade="yade"):
         except _Stopped:
             signal.signal(signal.SIGTERM, signal.SIG_IGN)
             how = "terminated by SIGTERM (time limit or scancel)"
+            # Recorded before waiting for yade: a yade that outlives KillWait takes this wrapper
+            # down with it when SIGKILL comes, and the order in which slurm kills the two (no
+            # cgroups) differs between machines; the row must read "exit 143" either way.
+            exit_marker(143, how)
             if proc is not None and proc.poll() is None:
                 proc.send_signal(signal.SIGTERM)
                 proc.wait()
@@ -534,8 +543,7 @@ def run_task(table_path, line, description, command, threads, yade="yade"):
                  f"started : {time.ctime(t0)}\n"
                  f"finished: {time.ctime(t1)}\n"
                  f"slurm   : task {task} on {host}, {how}\n")
-    _write_atomic(marker(folder, description, "exit"),
-                  f"status={status} job={task} host={host} finished={_now()} how={how.split()[0]}\n")
+    exit_marker(status, how)
     print(f"[slurm-task] {description} (line {line}): status {status}, {how}; log {log}", flush=True)
     return status
 
