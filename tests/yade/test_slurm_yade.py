@@ -72,6 +72,12 @@ def _queue(cluster):
     return cluster._client("squeue", "-h", "-r", "-o", "%i %T").stdout.split("\n")
 
 
+def _queued_tasks(cluster):
+    """The task ids in the queue, whatever their state (the time-limited task of the fixture
+    may start while a test runs: CI saw it go from PENDING to RUNNING between two reads)."""
+    return sorted(x.split()[0] for x in _queue(cluster) if x.strip())
+
+
 def _states(res):
     """{description: state} from a --status / --wait listing."""
     out = {}
@@ -134,7 +140,7 @@ def test_bad_input_is_refused_before_anything_is_submitted(cluster, tmp_path, ti
     table.write_text(f"# script: specimen\n{COLUMNS}\n"
                      f"fine {TINY} * *\n"
                      f"negative {TINY} -5 *\n")
-    before = _queue(cluster)
+    before = _queued_tasks(cluster)
     res = _batch(cluster, tmp_path, str(table), "--slurm")
     assert res.returncode == 2, res.stdout + res.stderr
     assert f"{table}:4" in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
@@ -149,7 +155,7 @@ def test_bad_input_is_refused_before_anything_is_submitted(cluster, tmp_path, ti
     res = _batch(cluster, tmp_path, str(table), "--slurm", "--partition", "nosuchpartition")
     assert res.returncode == 2 and "sbatch refused" in res.stderr, res.stderr
     assert not (tmp_path / "runs").exists(), "nothing written"
-    assert _queue(cluster) == before, "nothing submitted"
+    assert set(_queued_tasks(cluster)) <= set(before), "nothing submitted (no new task in the queue)"
 
 
 def test_array_runs_rows_as_the_local_batch_does_and_resubmits_only_what_failed(cluster, tmp_path):
