@@ -53,6 +53,14 @@ numerics:
   handover_uf_factor: 10.0
   handover_ke_factor: 100.0
   handover_skeleton_ke_factor: 1.0
+  # deposit device (scene/cloud_window.py): > 0 = every this many steps, cloud grains far above
+  # the pile are kept from seeing each other (collider masks; they fall in rigid translation, so
+  # those pairs never touch and only cost time); 0 = off
+  cloud_window_every: 0
+  # time-saving device of the final stage: it ends when the skeleton (grains with >= 2 contacts)
+  # meets the kinetic-energy criterion and all grains, caged rattlers included, are below this
+  # factor x the criterion's ratio (1 = the plain criterion; validated: docs/specimen.md)
+  final_rattler_ke_factor: 1.0
 
 specimen:
   box_side: 0.30             # m, square box (paper: 30 cm x 30 cm cube)
@@ -88,3 +96,7 @@ equilibrium:                 # all of: unbalancedForce < max AND Ek / sum(m g Dm
 run:
   progress_interval_s: 10.0  # progress line at least this often (wall time)
   checkpoint_interval_s: 0.0 # O.save into DIR/.checkpoint every this many s (0 = off)
+  # validation of numerics.final_rattler_ke_factor: the first time the final stage meets the
+  # criterion with this factor, the packing is exported to DIR/early_stop/ and the run goes on to
+  # its own criterion (the same trajectory, so the pair differs only by where it stopped); null = off
+  snapshot_final_ke_factor: null

@@ -1,10 +1,13 @@
 """Where a run's time goes: time N steps of a checkpointed scene engine by engine.
 
 Run (headless; -jN sets YADE's OpenMP threads):
-    yade -jN -n -x yade_scripts/profile_checkpoint.py RUN_DIR N_STEPS OUT.json [VERLET]
+    yade -jN -n -x yade_scripts/profile_checkpoint.py RUN_DIR N_STEPS OUT.json [verlet=V] [cloud_window=K]
 
-VERLET (optional): the collider's verletDist for the timed steps (m; negative: a fraction of the
-smallest radius, YADE's convention), to measure what the potential interactions cost.
+verlet=V (optional; a bare number means the same): the collider's verletDist for the timed steps
+(m; negative: a fraction of the smallest radius, YADE's convention), to measure what the potential
+interactions cost. cloud_window=K (optional, a deposit checkpoint): the deposit device of
+scene/cloud_window.py, checked every K steps, installed on the loaded scene (grains still in the
+cloud's rigid fall are masked), whatever the run's own params say.
 
 Loads RUN_DIR/.checkpoint (scene.yade.gz, state.json, params.yaml: a specimen killed or still
 running), puts back the Python engines of the stage it was in (scene/protocol.py; a loaded scene
@@ -23,14 +26,33 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 import yaml  # noqa: E402
 
 
+USAGE = "usage: yade -jN -n -x profile_checkpoint.py RUN_DIR N_STEPS OUT.json [verlet=V] [cloud_window=K]"
+
+
+def _options(args):
+    """{'verlet': float or None, 'cloud_window': int} from the arguments after OUT.json."""
+    opts = {"verlet": None, "cloud_window": 0}
+    for arg in args:
+        key, _, value = arg.rpartition("=") if "=" in arg else ("verlet", "=", arg)
+        if key == "verlet":
+            try:
+                opts["verlet"] = float(value)
+            except ValueError:
+                raise ValueError(f"verlet: a number (m, or negative: a fraction of Rmin), got {value!r}") from None
+        elif key == "cloud_window":
+            if not value.isdigit() or int(value) < 1:
+                raise ValueError(f"cloud_window: a whole number of steps >= 1, got {value!r}")
+            opts["cloud_window"] = int(value)
+        else:
+            raise ValueError(f"{arg!r}: unknown option ({USAGE})")
+    return opts
+
+
 def _args():
-    if len(sys.argv) not in (4, 5):
-        raise ValueError("usage: yade -jN -n -x profile_checkpoint.py RUN_DIR N_STEPS OUT.json [VERLET]")
+    if len(sys.argv) < 4:
+        raise ValueError(USAGE)
     run_dir, steps, out = sys.argv[1], sys.argv[2], sys.argv[3]
-    try:
-        verlet = float(sys.argv[4]) if len(sys.argv) == 5 else None
-    except ValueError:
-        raise ValueError(f"VERLET: a number (m, or negative: a fraction of Rmin), got {sys.argv[4]!r}") from None
+    opts = _options(sys.argv[4:])
     ckpt = os.path.join(run_dir, ".checkpoint")
     for name in ("scene.yade.gz", "state.json", "params.yaml"):
         if not os.path.isfile(os.path.join(ckpt, name)):
@@ -39,12 +61,12 @@ def _args():
         raise ValueError(f"N_STEPS: a whole number >= 1, got {steps!r}")
     if os.path.exists(out) and not out.endswith(".json"):
         raise ValueError(f"{out}: exists and is no .json file")
-    return ckpt, int(steps), out, verlet
+    return ckpt, int(steps), out, opts
 
 
 def main():
     try:
-        ckpt, n_steps, out, verlet = _args()
+        ckpt, n_steps, out, opts = _args()
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
         sys.exit(2)
@@ -60,6 +82,12 @@ def main():
         enter_final_stage(params)
     else:
         install_twist_quench(params)
+    verlet = opts["verlet"]
+    if stage == "deposit" and (opts["cloud_window"] or "cloud_window" in state):
+        from scene import cloud_window
+        if opts["cloud_window"]:
+            params["numerics"]["cloud_window_every"] = opts["cloud_window"]
+        cloud_window.install(params, state)
     threads = O.numThreads           # yade -jN
     n_spheres = sum(1 for b in O.bodies if isinstance(b.shape, Sphere))
     if verlet is not None:
@@ -86,6 +114,7 @@ def main():
            "interactions": len(O.interactions),       # real + potential (bounding boxes overlap)
            "collider": {k: getattr(c, k) for c in O.engines if type(c).__name__ == "InsertionSortCollider"
                         for k in ("verletDist", "numAction")},
+           "cloud_window": state.get("cloud_window"),
            "dt": float(O.dt), "wall_s": wall, "steps_per_s": (O.iter - i0) / wall,
            "particle_steps_per_s": n_spheres * (O.iter - i0) / wall,
            "engines_wall_s": total, "engines": engines,

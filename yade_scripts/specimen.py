@@ -49,23 +49,11 @@ def build(params, spec):
             "d_max": float(diam.max()), "box_top": 1.2 * cloud_h, "cloud_height": cloud_h}
 
 
-def main():
-    params, out_dir, _ = script.start("specimen")
+def export_specimen(params, spec, state, eq, out_dir):
+    """Measure the top and export the run folder ``out_dir`` (scene/export.py); returns meta."""
     from yade import O
     from yade.wrapper import Sphere
-    from scene.checkpoint import exit_if_exported, resume_or_build
-    from scene.equilibrium import NotSettled, exit_not_settled
     from scene.export import export_run
-    from scene.protocol import settle
-    exit_if_exported(params, out_dir, "specimen")
-    print("[specimen] " + P.describe_scaling(params), flush=True)
-    spec = spec_from_params(params)
-    print(f"[specimen] effects {spec.applied}; time saving {spec.time_saving}", flush=True)
-    state, ckpt = resume_or_build(params, out_dir, lambda: build(params, spec), "specimen")
-    try:
-        eq = settle(params, state, ckpt, label="specimen")
-    except NotSettled as exc:
-        exit_not_settled(exc, ckpt)
     spheres = [b for b in O.bodies if isinstance(b.shape, Sphere)]
     c = np.array([[b.state.pos[0], b.state.pos[1], b.state.pos[2]] for b in spheres])
     r = np.array([b.shape.radius for b in spheres])
@@ -82,7 +70,8 @@ def main():
                                final_stage=state.get("final_stage"),
                                unload_steps_per_halving=params["numerics"]["unload_steps"],
                                deposit_steps=state["deposit_steps"],
-                               steps_after_deposit=int(O.iter) - state["deposit_steps"])
+                               steps_after_deposit=int(O.iter) - state["deposit_steps"],
+                               cloud_window=state.get("cloud_window"))
     meta["deposit_equilibrium"] = state["deposit_equilibrium"]
     meta["height_rule"] = (f"top = {sp['top_percentile']:g}th percentile of the highest z+r in "
                            f"Dmax x Dmax columns ({state['d_max']:.4g} m)")
@@ -95,7 +84,31 @@ def main():
     print(f"[specimen] exported {len(spheres)} spheres to {out_dir}: top {top:.4g} m, "
           f"{O.iter} steps, {O.time:.4g} s simulated, {meta['wall_time']:.1f} s wall, "
           f"{perf['particle_steps_per_s']:.3g} particle-steps/s", flush=True)
+    return meta
 
+
+#: where run.snapshot_final_ke_factor puts its snapshot, inside the run folder
+EARLY_STOP = "early_stop"
+
+
+def main():
+    params, out_dir, _ = script.start("specimen")
+    from scene.checkpoint import exit_if_exported, resume_or_build
+    from scene.equilibrium import NotSettled, exit_not_settled
+    from scene.protocol import settle
+    exit_if_exported(params, out_dir, "specimen")
+    print("[specimen] " + P.describe_scaling(params), flush=True)
+    spec = spec_from_params(params)
+    print(f"[specimen] effects {spec.applied}; time saving {spec.time_saving}", flush=True)
+    state, ckpt = resume_or_build(params, out_dir, lambda: build(params, spec), "specimen")
+
+    def snapshot(eq):
+        export_specimen(params, spec, state, eq, os.path.join(out_dir, EARLY_STOP))
+    try:
+        eq = settle(params, state, ckpt, label="specimen", snapshot=snapshot)
+    except NotSettled as exc:
+        exit_not_settled(exc, ckpt)
+    export_specimen(params, spec, state, eq, out_dir)
 
 main()
 sys.exit(0)

@@ -196,3 +196,29 @@ def test_skeleton_kinetic_energy_counts_only_grains_with_two_contacts(probe):
     assert probe["contacts_per_grain"] == [1, 1, 2]                # A, E, G
     assert probe["skeleton_energy"] == pytest.approx(probe["g_energy"], rel=1e-9)
     assert probe["all_energy"] > 1.5 * probe["skeleton_energy"]    # the others move too
+
+
+def test_final_rattler_ke_factor_stops_where_the_snapshot_of_the_same_trajectory_was_taken(tmp_path):
+    """numerics.final_rattler_ke_factor F ends the final stage on the looser criterion; a run with
+    run.snapshot_final_ke_factor F exports that moment to early_stop/ and goes on. On one machine
+    both follow the same trajectory, so the device must stop at the snapshot's step, with the same
+    packing, and the snapshot run must end no earlier."""
+    import numpy as np
+    import yaml
+    from conftest import launch, need_yade
+    need_yade()
+    common = ["specimen", "--sample", "sample2", "--profile", "smoke", "--seed", "5"]
+    full, short = tmp_path / "full", tmp_path / "short"
+    res = launch(*common, "--out", str(full), "--set", "run.snapshot_final_ke_factor=10")
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    res = launch(*common, "--out", str(short), "--set", "numerics.final_rattler_ke_factor=10")
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    early = yaml.safe_load((full / "early_stop" / "meta.yaml").read_text())
+    end = yaml.safe_load((full / "meta.yaml").read_text())
+    dev = yaml.safe_load((short / "meta.yaml").read_text())
+    assert "grains with >= 2 contacts" in early["equilibrium"]["criterion"]
+    assert early["equilibrium"]["kinetic_energy_ratio_max"] == 10 * end["equilibrium"]["kinetic_energy_ratio_max"]
+    assert early["steps"] <= end["steps"]
+    assert dev["steps"] == early["steps"], (dev["steps"], early["steps"])
+    assert np.array_equal(np.loadtxt(short / "spheres.txt"), np.loadtxt(full / "early_stop" / "spheres.txt"))
+    assert not (short / "early_stop").exists()

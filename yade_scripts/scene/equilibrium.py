@@ -131,12 +131,17 @@ def _settled(speed):
     return n, total
 
 
-def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="specimen"):
+def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="specimen", snapshot=None):
     """Run until the criterion holds; return the ``equilibrium`` dict for meta.yaml.
 
     ``d_min`` (m) is the smallest grain diameter; ``state`` is the dict carried by checkpoints
     (wall time used, consecutive count, any caller keys, e.g. wall names) and is updated in place.
-    Stepping, progress lines and checkpoints: scene/runner.py. Raises NotSettled on the hard limits.
+    ``snapshot`` = (F, callback): the first time a looser criterion holds (the all-grain ratio
+    below F x its maximum, the skeleton's below the maximum itself, the same unbalanced force and
+    consecutive checks), ``callback(equilibrium dict)`` is called once (``state["snapshot_done"]``)
+    and the run goes on: the validation of numerics.final_rattler_ke_factor compares that
+    snapshot with the end of the same trajectory. Stepping, progress lines and checkpoints:
+    scene/runner.py. Raises NotSettled on the hard limits.
     """
     eq = params["equilibrium"]
     state = state if state is not None else {}
@@ -165,6 +170,16 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
         if eq.get("skeleton_kinetic_energy_ratio_max") is not None and ok:
             ok = skeleton_kinetic_energy() / e_ref < eq["skeleton_kinetic_energy_ratio_max"]
         state["consecutive"] = state["consecutive"] + 1 if ok else 0
+        if snapshot is not None and not state.get("snapshot_done"):
+            loose = dict(eq, kinetic_energy_ratio_max=snapshot[0] * eq["kinetic_energy_ratio_max"],
+                         skeleton_kinetic_energy_ratio_max=eq["kinetic_energy_ratio_max"])
+            near = (math.isfinite(uf) and math.isfinite(ke) and uf < eq["unbalanced_force_max"]
+                    and ke < loose["kinetic_energy_ratio_max"]
+                    and skeleton_kinetic_energy() / e_ref < eq["kinetic_energy_ratio_max"])
+            state["snapshot_consecutive"] = state.get("snapshot_consecutive", 0) + 1 if near else 0
+            if state["snapshot_consecutive"] >= eq["consecutive_checks"]:
+                snapshot[1](_result(loose, uf, ke))
+                state["snapshot_done"] = True
         runner.update_wall_time()
         worse = max(uf / eq["unbalanced_force_max"] if math.isfinite(uf) else 1e9,
                     ke / eq["kinetic_energy_ratio_max"] if math.isfinite(ke) else 1e9)
@@ -173,12 +188,7 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
         if state["consecutive"] >= eq["consecutive_checks"]:
             log(f"[{label}] equilibrium met at step {O.iter}, t = {O.time:.4g} s: unbalanced force "
                 f"{uf:.3g}, kinetic energy ratio {ke:.3g}, wall {state['wall_time']:.1f} s")
-            return {"criterion": criterion_text(eq), "unbalanced_force": float(uf),
-                    "unbalanced_force_max": eq["unbalanced_force_max"],
-                    "kinetic_energy_ratio": float(ke),
-                    "kinetic_energy_ratio_max": eq["kinetic_energy_ratio_max"],
-                    "skeleton_kinetic_energy_ratio_max": eq.get("skeleton_kinetic_energy_ratio_max"),
-                    "consecutive_checks": eq["consecutive_checks"], "met": True}
+            return _result(eq, uf, ke)
         if O.iter >= eq["max_steps"] or O.time >= eq["max_simulated_time"]:
             raise NotSettled(f"[{label}] NOT settled within the hard limit ({O.iter} steps, "
                              f"{O.time:.4g} s simulated; limits {eq['max_steps']} steps, "
@@ -188,6 +198,16 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
                              f"energy: " + "; ".join(kinetic_energy_holders()))
         runner.progress_if_due(progress)
         runner.checkpoint_if_due()
+
+
+def _result(eq, uf, ke):
+    """The ``equilibrium`` dict of meta.yaml for criterion ``eq`` met at (uf, ke), now."""
+    return {"criterion": criterion_text(eq), "unbalanced_force": float(uf),
+            "unbalanced_force_max": eq["unbalanced_force_max"], "kinetic_energy_ratio": float(ke),
+            "kinetic_energy_ratio_max": eq["kinetic_energy_ratio_max"],
+            "skeleton_kinetic_energy_ratio_max": eq.get("skeleton_kinetic_energy_ratio_max"),
+            "consecutive_checks": eq["consecutive_checks"], "met": True,
+            "step": int(O.iter), "time_s": float(O.time)}
 
 
 def _eta(history, step_rate, eq):

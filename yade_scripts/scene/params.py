@@ -69,6 +69,8 @@ RANGES = {
     "numerics.handover_uf_factor": (1.0, None, "-", True),
     "numerics.handover_ke_factor": (1.0, None, "-", True),
     "numerics.handover_skeleton_ke_factor": (0.0, None, "-", False),
+    "numerics.cloud_window_every": (0, None, "steps", True),
+    "numerics.final_rattler_ke_factor": (1.0, None, "-", True),
     "specimen.box_side": (0.0, None, "m", False),
     "specimen.target_height": (0.0, None, "m", False),
     "specimen.expected_porosity": (0.0, 0.99, "-", False),
@@ -87,6 +89,7 @@ RANGES = {
     "equilibrium.settled_speed": (0.0, None, "m/s", False),
     "run.progress_interval_s": (0.0, 10.0, "s", False),
     "run.checkpoint_interval_s": (0.0, None, "s", True),
+    "run.snapshot_final_ke_factor": (1.0, None, "-", False),
 }
 
 

@@ -28,7 +28,7 @@ import math
 from yade import O, utils
 from yade.wrapper import Sphere
 
-from . import preparation
+from . import cloud_window, preparation
 from .equilibrium import _settled, run_to_equilibrium
 from .runner import StageRunner
 
@@ -240,7 +240,7 @@ def _switch(params, state, label):
     return switch
 
 
-def settle(params, state, ckpt, label="specimen"):
+def settle(params, state, ckpt, label="specimen", snapshot=None):
     """Deposit to equilibrium, then (density scaling s > 1 with numerics.unload_steps > 0) unload
     gradually to the real density (s halved every unload_steps steps, dt following sqrt(s)), then
     settle again at the real density with the final-stage settings (``enter_final_stage``), so
@@ -251,6 +251,12 @@ def settle(params, state, ckpt, label="specimen"):
     end on the same criterion with the same settings. While unloading, the side walls are
     frictionless for the first numerics.unload_release_steps of each halving. s > 1 with
     unload_steps = 0 stops after the deposit (measured biased: +6 % coordination, docs/specimen.md).
+
+    The final stage ends on the criterion with the all-grain kinetic-energy ratio allowed
+    numerics.final_rattler_ke_factor x its maximum (the skeleton's, grains with >= 2 contacts,
+    below the maximum itself; factor 1 = the plain criterion). ``snapshot`` = callback(eq): with
+    run.snapshot_final_ke_factor set, called once in the final stage when that looser criterion
+    first holds (``run_to_equilibrium``), for the paired validation of the factor.
 
     ``state`` (checkpointed) carries the stage: deposit -> unload -> final -> done, so a resumed
     run continues where it was. Returns the final equilibrium dict; ``state`` gets
@@ -285,8 +291,11 @@ def settle(params, state, ckpt, label="specimen"):
                 skeleton_kinetic_energy_ratio_max=(nm["handover_skeleton_ke_factor"]
                                                    * eq["kinetic_energy_ratio_max"]),
                 unbalanced_force_max=nm["handover_uf_factor"] * eq["unbalanced_force_max"]))
+        cloud_window.install(params, state)       # idempotent; off unless cloud_window_every > 0
         state["deposit_equilibrium"] = run_to_equilibrium(
             deposit_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit")
+        if "cloud_window" in state:
+            cloud_window.finish(state)
         state["deposit_steps"] = int(O.iter)
         state["dt_deposit"] = float(O.dt)
         state["s_now"] = s
@@ -305,7 +314,13 @@ def settle(params, state, ckpt, label="specimen"):
         _switch(params, state, label)
         state["final_stage"] = enter_final_stage(params)
         print(f"[{label}] final settling at the real density: {state['final_stage']}", flush=True)
+        eq, factor = params["equilibrium"], params["numerics"]["final_rattler_ke_factor"]
+        final_params = params if factor == 1.0 else dict(params, equilibrium=dict(
+            eq, kinetic_energy_ratio_max=factor * eq["kinetic_energy_ratio_max"],
+            skeleton_kinetic_energy_ratio_max=eq["kinetic_energy_ratio_max"]))
+        snap_f = params["run"].get("snapshot_final_ke_factor")
         state["final_equilibrium"] = run_to_equilibrium(
-            params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} at real density")
+            final_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} at real density",
+            snapshot=(snap_f, snapshot) if snap_f and snapshot else None)
         state["stage"] = "done"
     return state.get("final_equilibrium", state["deposit_equilibrium"])

@@ -1,0 +1,74 @@
+"""The deposit device of scene/cloud_window.py: the falling cloud's grains do not see each other.
+
+Its claim is that it changes no trajectory: until a cloud grain nears the pile it falls in rigid
+translation with the others, so the pairs it removes never touch. A probe builds the same smoke
+cloud twice (specimen.py's own ``build``) and runs it 2,500 steps with and without the device:
+the positions must agree far better than a 1e-13 m nudge of one grain would leave them (measured
+here: 0 m after 1,000 steps and 2.6e-10 m after 3,000 with the device; 2.0e-7 m after 3,000
+for the nudge; 1e-3 m after 2,000 steps for a first version whose collider did not re-sort when
+grains were woken, so grains woken together never got their pair). Also: the device did remove
+pairs, ended once every grain was woken, and a whole smoke specimen built with it has no two
+grains overlapping without a contact.
+"""
+import os
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from conftest import ROOT, launch, need_yade, run_yade_probe
+
+PROBE = r'''
+import json, sys
+sys.path.insert(0, ROOT + "/yade_scripts")
+import numpy as np
+from yade import O
+from yade.wrapper import Sphere
+from scene import cloud_window, params as P
+from scene.spec import spec_from_params
+src = open(ROOT + "/yade_scripts/specimen.py").read()
+assert "\nmain()\nsys.exit(0)\n" in src
+lib = {"__name__": "specimen_lib"}
+exec(compile(src.replace("\nmain()\nsys.exit(0)\n", "\n"), "specimen.py", "exec"), lib)
+params = P.resolve("specimen", "sample1", "smoke", sets=["seed=3"])
+out = {}
+for every in (0, 50):
+    params["numerics"]["cloud_window_every"] = every
+    state = lib["build"](params, spec_from_params(params))
+    cloud_window.install(params, state)
+    O.run(50, True)
+    out[f"pairs_at_50_{every}"] = len(O.interactions)
+    out[f"cloud_at_50_{every}"] = state.get("cloud_window", {}).get("cloud")
+    O.run(2450, True)
+    out[f"pos_{every}"] = [[b.state.pos[i] for i in range(3)] for b in O.bodies if isinstance(b.shape, Sphere)]
+    out[f"done_{every}"] = state.get("cloud_window", {}).get("done")
+    out[f"masks_{every}"] = sorted({b.groupMask for b in O.bodies})
+print("PROBE_JSON " + json.dumps(out))
+'''
+
+
+def test_the_cloud_window_leaves_the_trajectory_as_it_was(tmp_path):
+    res = run_yade_probe(tmp_path, f"ROOT = {ROOT!r}\n", PROBE, timeout=600)
+    assert res["cloud_at_50_50"] > 0 and res["pairs_at_50_50"] < 0.8 * res["pairs_at_50_0"], \
+        "the device masked the cloud and removed its pairs"
+    assert res["done_50"] is True and res["masks_50"] == [1], "every grain woken, the device ended"
+    dx = np.abs(np.array(res["pos_0"]) - np.array(res["pos_50"])).max()
+    assert dx < 1e-6, f"positions differ by {dx:.3g} m after 2,500 steps"
+
+
+def test_a_smoke_specimen_built_with_the_window_has_no_overlap_without_a_contact(tmp_path):
+    need_yade()
+    out = tmp_path / "windowed"
+    res = launch("specimen", "--sample", "sample1", "--profile", "smoke", "--out", str(out), "--seed", "4",
+                 "--set", "numerics.cloud_window_every=50")
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    s = np.loadtxt(out / "spheres.txt")
+    c, r = s[:, :3], s[:, 3]
+    pairs = cKDTree(c).query_pairs(2 * r.max(), output_type="ndarray")
+    gap = np.linalg.norm(c[pairs[:, 0]] - c[pairs[:, 1]], axis=1) - r[pairs[:, 0]] - r[pairs[:, 1]]
+    overlapping = {tuple(p) for p in pairs[gap < 0]}
+    rows = np.loadtxt(out / "contacts.csv", delimiter=",", skiprows=1, usecols=(0, 1), ndmin=2).astype(int)
+    contacts = {tuple(sorted(x)) for x in rows}
+    assert overlapping <= contacts, f"overlaps without a contact: {sorted(overlapping - contacts)[:5]}"
+    meta = (out / "meta.yaml").read_text()
+    assert "cloud_window:" in meta and "done: true" in meta
+    assert os.path.isfile(out / "spheres.txt")

@@ -1,0 +1,171 @@
+"""Deposit device: the grains of the falling cloud do not see each other until they near the pile.
+
+Why: at paper scale the InteractionLoop takes ~65 % of a deposit step, and almost all of it goes
+to pairs of cloud grains whose bounding boxes overlap (237,645 pairs for 69 contacts at step
+5,510, docs/specimen.md "Paper scale"). The cloud (scene/cloud.py) is non-overlapping, starts at
+rest and lies inside the side walls, so until a grain meets the pile it falls in rigid
+translation with all the other cloud grains: no cloud grain can touch another one, and those
+pairs only cost time.
+
+Rule (``numerics.cloud_window_every`` = K > 0; 0 = off). Every grain starts in the cloud (collider
+groupMask ``CLOUD``: bits 1 and 2; ``Collider.avoidSelfInteractionMask`` = bit 2, so two cloud
+grains never get an interaction, a cloud grain and anything else does). Every K steps a cloud
+grain becomes active (groupMask 1, like the walls) when its bottom is below the local front +
+margin: front = the highest top of the active grains in its column and the eight around it
+(square columns Dmax + margin wide, so any grain it could touch is among them; the floor where
+there is none), margin = 2 (v_cloud + v_active) K dt + 0.1 Dmax, twice the distance a cloud grain
+and an active grain could close in K steps at the largest speeds seen. Then the collider re-sorts
+at once, so that pairs of grains activated together get their interactions. When no cloud grain
+is left the device ends (all masks 1, avoidSelfInteractionMask 0).
+
+So the trajectories are those of the full deposit (free fall is integrated by the same
+NewtonIntegrator, local damping included); what differs is only the order of force summation
+(YADE's interaction container), at round-off level. Measured and tested: docs/specimen.md,
+tests/yade/test_cloud_window_yade.py. Inside yade.
+
+Example (inside yade)
+---------------------
+>>> install(params, state)          # doctest: +SKIP
+>>> state["cloud_window"]["cloud"]  # grains still falling  # doctest: +SKIP
+4012
+"""
+import numpy as np
+from yade import O
+from yade.wrapper import Sphere
+
+ACTIVE = 0b01
+CLOUD_BIT = 0b10
+CLOUD = ACTIVE | CLOUD_BIT
+ENGINE = "_scoria_cloud_window"
+
+
+def _collider():
+    for e in O.engines:
+        if type(e).__name__ == "InsertionSortCollider":
+            return e
+    raise RuntimeError("cloud window: no InsertionSortCollider in O.engines")
+
+
+def _resort():
+    """Run the collider now with a full sort: pairs of grains woken together (their bounding
+    boxes already overlap, so the insertion sort would never see them cross) get their
+    interactions. Setting ``doSort`` alone is not enough: with a Verlet distance the collider
+    runs only when a grain has left its swept bounds, which can be too late."""
+    c = _collider()
+    c.doSort = True
+    c()
+
+
+def _grains():
+    return [b for b in O.bodies if b is not None and isinstance(b.shape, Sphere) and b.dynamic
+            or (b is not None and b.isClumpMember)]
+
+
+def _clump_members(b):
+    """The bodies to (un)mask for grain ``b``: its clump's members, or itself."""
+    if b.isClumpMember:
+        return [O.bodies[i] for i in O.bodies[b.clumpId].shape.members.keys()]
+    return [b]
+
+
+def _mask_the_cloud():
+    """Mask as cloud every grain still in the cloud's rigid fall: no real contact and the
+    velocity of the highest grain (at the start of a deposit: all of them, at rest; later, e.g.
+    from a checkpoint of a deposit run without the device: those not yet disturbed)."""
+    grains = _grains()
+    top = max(grains, key=lambda b: b.state.pos[2])
+    v0 = top.state.vel
+    tol = 1e-9 * max(v0.norm(), 1e-12)
+    for b in grains:
+        free = (b.state.vel - v0).norm() <= tol and not any(i.isReal for i in b.intrs())
+        b.groupMask = CLOUD if free else ACTIVE
+
+
+def _column_front(x, y, top, cell, floor):
+    """front(x, y): the highest top of the grains (x, y, top) in the cell of (x, y) and its eight
+    neighbours (cells of ``cell`` m; ``floor`` where there is none) -- a function of arrays."""
+    ix, iy = np.floor(x / cell).astype(int), np.floor(y / cell).astype(int)
+    n = int(max(ix.max(initial=0), iy.max(initial=0))) + 3
+    grid = np.full((n + 2, n + 2), floor)
+    np.maximum.at(grid, (ix + 1, iy + 1), top)
+    near = grid.copy()
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            near[1:-1, 1:-1] = np.maximum(near[1:-1, 1:-1], grid[1 + dx:n + 1 + dx, 1 + dy:n + 1 + dy])
+    return lambda qx, qy: near[np.clip(np.floor(qx / cell).astype(int), -1, n) + 1,
+                               np.clip(np.floor(qy / cell).astype(int), -1, n) + 1]
+
+
+def step(state, every, d_max):
+    """One check of the window (module docstring: the rule); returns the grains activated."""
+    grains = _grains()
+    rows = []
+    for b in grains:
+        st = b.state
+        p = st.pos
+        rows.append((p[0], p[1], p[2], b.shape.radius, st.vel.norm(), b.groupMask == ACTIVE))
+    a = np.array(rows)
+    active = a[:, 5] > 0
+    cloud = np.flatnonzero(~active)
+    v_active = a[active, 4].max(initial=0.0)
+    v_cloud = a[~active, 4].max(initial=0.0)
+    margin = 2.0 * (v_cloud + v_active) * every * O.dt + 0.1 * d_max
+    # contacts across a column boundary: a cloud grain can touch only grains whose centres lie
+    # within Dmax + margin horizontally, i.e. in its cell or a neighbour when cells are that wide
+    front = _column_front(a[active, 0], a[active, 1], a[active, 2] + a[active, 3], d_max + margin,
+                          state["cloud_window"]["floor"])
+    bottom = a[cloud, 2] - a[cloud, 3]
+    wake = cloud[bottom < front(a[cloud, 0], a[cloud, 1]) + margin]
+    woken = 0
+    for k in wake:
+        b = grains[int(k)]
+        if b.groupMask != CLOUD:
+            continue                         # a clump member unmasked with its clump
+        for m in _clump_members(b):
+            m.groupMask = ACTIVE
+            woken += 1
+    left = int(cloud.size) - woken
+    if woken:
+        _resort()
+    state["cloud_window"].update(cloud=left, margin=float(margin),
+                                 front_max=float((a[active, 2] + a[active, 3]).max(initial=0.0)))
+    if left == 0:
+        finish(state)
+    return woken
+
+
+def install(params, state, floor_z=0.0):
+    """Start or resume the device for the deposit (idempotent; no-op when the K is 0 or it ended).
+
+    A fresh deposit masks every grain as cloud; a resumed one (masks are in the saved scene) sets
+    the collider's avoidSelfInteractionMask again (a static, not saved) and the engine."""
+    import __main__
+    from yade.wrapper import PyRunner
+    every = int(params["numerics"].get("cloud_window_every", 0))
+    O.engines = [e for e in O.engines if getattr(e, "label", "") != ENGINE]
+    if every <= 0 or state.get("cloud_window", {}).get("done"):
+        return
+    if "cloud_window" not in state:
+        _mask_the_cloud()
+        state["cloud_window"] = {"floor": float(floor_z), "every": every, "done": False,
+                                 "installed_at_step": int(O.iter)}
+    _collider().avoidSelfInteractionMask = CLOUD_BIT       # a static of Collider: not saved
+    d_max = 2.0 * max(b.shape.radius for b in _grains())
+    setattr(__main__, ENGINE, lambda: step(state, every, d_max))
+    O.engines = O.engines + [PyRunner(command=ENGINE + "()", iterPeriod=every, label=ENGINE)]
+    step(state, every, d_max)
+
+
+def finish(state):
+    """End the device: every grain active, no self-masking, the engine removed."""
+    n = 0
+    for b in _grains():
+        if b.groupMask != ACTIVE:
+            b.groupMask = ACTIVE
+            n += 1
+    if n:
+        _resort()
+    _collider().avoidSelfInteractionMask = 0
+    O.engines = [e for e in O.engines if getattr(e, "label", "") != ENGINE]
+    if "cloud_window" in state:
+        state["cloud_window"].update(done=True, cloud=0, woken_at_finish=n, ended_at_step=int(O.iter))
