@@ -1,4 +1,4 @@
-"""The deposit device of scene/cloud_window.py: the falling cloud's grains do not see each other.
+"""The deposit device of scene/cloud_window.py: the falling cloud's grains stay out of the collider.
 
 Its claim is that it changes no trajectory: until a cloud grain nears the pile it falls in rigid
 translation with the others, so the pairs it removes never touch. A probe builds the same smoke
@@ -41,7 +41,7 @@ for every in (0, 50):
     O.run(2450, True)
     out[f"pos_{every}"] = [[b.state.pos[i] for i in range(3)] for b in O.bodies if isinstance(b.shape, Sphere)]
     out[f"done_{every}"] = state.get("cloud_window", {}).get("done")
-    out[f"masks_{every}"] = sorted({b.groupMask for b in O.bodies})
+    out[f"unbounded_{every}"] = sum(1 for b in O.bodies if not b.bounded)
 print("PROBE_JSON " + json.dumps(out))
 '''
 
@@ -50,7 +50,7 @@ def test_the_cloud_window_leaves_the_trajectory_as_it_was(tmp_path):
     res = run_yade_probe(tmp_path, f"ROOT = {ROOT!r}\n", PROBE, timeout=600)
     assert res["cloud_at_50_50"] > 0 and res["pairs_at_50_50"] < 0.8 * res["pairs_at_50_0"], \
         "the device masked the cloud and removed its pairs"
-    assert res["done_50"] is True and res["masks_50"] == [1], "every grain woken, the device ended"
+    assert res["done_50"] is True and res["unbounded_50"] == 0, "every grain woken, the device ended"
     dx = np.abs(np.array(res["pos_0"]) - np.array(res["pos_50"])).max()
     assert dx < 1e-6, f"positions differ by {dx:.3g} m after 2,500 steps"
 

@@ -1,22 +1,23 @@
-"""Deposit device: the grains of the falling cloud do not see each other until they near the pile.
+"""Deposit device: the grains of the falling cloud stay out of the collider until they near the pile.
 
 Why: at paper scale the InteractionLoop takes ~65 % of a deposit step, and almost all of it goes
 to pairs of cloud grains whose bounding boxes overlap (237,645 pairs for 69 contacts at step
 5,510, docs/specimen.md "Paper scale"). The cloud (scene/cloud.py) is non-overlapping, starts at
 rest and lies inside the side walls, so until a grain meets the pile it falls in rigid
 translation with all the other cloud grains: no cloud grain can touch another one, and those
-pairs only cost time.
+pairs only cost time (and their bounds the collider's time).
 
-Rule (``numerics.cloud_window_every`` = K > 0; 0 = off). Every grain starts in the cloud (collider
-groupMask ``CLOUD``: bits 1 and 2; ``Collider.avoidSelfInteractionMask`` = bit 2, so two cloud
-grains never get an interaction, a cloud grain and anything else does). Every K steps a cloud
-grain becomes active (groupMask 1, like the walls) when its bottom is below the local front +
-margin: front = the highest top of the active grains in its column and the eight around it
-(square columns Dmax + margin wide, so any grain it could touch is among them; the floor where
-there is none), margin = 2 (v_cloud + v_active) K dt + 0.1 Dmax, twice the distance a cloud grain
+Rule (``numerics.cloud_window_every`` = K > 0; 0 = off). Every grain starts in the cloud: no
+bounding box (``Body.bounded`` False), so the collider neither sorts nor pairs it and the
+InteractionLoop never sees it; NewtonIntegrator moves it as before. Every K steps a cloud grain
+becomes active (bounded again) when its bottom is below the local front + margin: front = the
+highest top of the active grains in its column and the eight around it (square columns
+Dmax + margin wide, so any grain it could touch is among them; the floor where there is none), margin = 2 (v_cloud + v_active) K dt + 0.1 Dmax, twice the distance a cloud grain
 and an active grain could close in K steps at the largest speeds seen. Then the collider re-sorts
 at once, so that pairs of grains activated together get their interactions. When no cloud grain
-is left the device ends (all masks 1, avoidSelfInteractionMask 0).
+is left the device ends. The safety is in the rule: a cloud grain has no bound, so nothing
+would stop a grain that reached it unwoken (the tests check that no two grains overlap without
+a contact).
 
 So the trajectories are those of the full deposit (free fall is integrated by the same
 NewtonIntegrator, local damping included); what differs is only the order of force summation
@@ -33,9 +34,6 @@ import numpy as np
 from yade import O
 from yade.wrapper import Sphere
 
-ACTIVE = 0b01
-CLOUD_BIT = 0b10
-CLOUD = ACTIVE | CLOUD_BIT
 ENGINE = "_scoria_cloud_window"
 
 
@@ -62,14 +60,14 @@ def _grains():
 
 
 def _clump_members(b):
-    """The bodies to (un)mask for grain ``b``: its clump's members, or itself."""
+    """The bodies to wake with grain ``b``: its clump's members, or itself."""
     if b.isClumpMember:
         return [O.bodies[i] for i in O.bodies[b.clumpId].shape.members.keys()]
     return [b]
 
 
-def _mask_the_cloud():
-    """Mask as cloud every grain still in the cloud's rigid fall: no real contact and the
+def _hide_the_cloud():
+    """Take the bounding box from every grain still in the cloud's rigid fall: no real contact and the
     velocity of the highest grain (at the start of a deposit: all of them, at rest; later, e.g.
     from a checkpoint of a deposit run without the device: those not yet disturbed)."""
     grains = _grains()
@@ -78,7 +76,9 @@ def _mask_the_cloud():
     tol = 1e-9 * max(v0.norm(), 1e-12)
     for b in grains:
         free = (b.state.vel - v0).norm() <= tol and not any(i.isReal for i in b.intrs())
-        b.groupMask = CLOUD if free else ACTIVE
+        if free:
+            b.bounded = False
+            b.bound = None
 
 
 def _column_front(x, y, top, cell, floor):
@@ -103,7 +103,7 @@ def step(state, every, d_max):
     for b in grains:
         st = b.state
         p = st.pos
-        rows.append((p[0], p[1], p[2], b.shape.radius, st.vel.norm(), b.groupMask == ACTIVE))
+        rows.append((p[0], p[1], p[2], b.shape.radius, st.vel.norm(), b.bounded))
     a = np.array(rows)
     active = a[:, 5] > 0
     cloud = np.flatnonzero(~active)
@@ -119,10 +119,10 @@ def step(state, every, d_max):
     woken = 0
     for k in wake:
         b = grains[int(k)]
-        if b.groupMask != CLOUD:
-            continue                         # a clump member unmasked with its clump
+        if b.bounded:
+            continue                         # a clump member woken with its clump
         for m in _clump_members(b):
-            m.groupMask = ACTIVE
+            m.bounded = True
             woken += 1
     left = int(cloud.size) - woken
     if woken:
@@ -137,8 +137,8 @@ def step(state, every, d_max):
 def install(params, state, floor_z=0.0):
     """Start or resume the device for the deposit (idempotent; no-op when the K is 0 or it ended).
 
-    A fresh deposit masks every grain as cloud; a resumed one (masks are in the saved scene) sets
-    the collider's avoidSelfInteractionMask again (a static, not saved) and the engine."""
+    A fresh deposit hides every grain still in the cloud's fall (``_hide_the_cloud``); a resumed
+    one finds them hidden in the saved scene and only gets the engine back."""
     import __main__
     from yade.wrapper import PyRunner
     every = int(params["numerics"].get("cloud_window_every", 0))
@@ -146,10 +146,9 @@ def install(params, state, floor_z=0.0):
     if every <= 0 or state.get("cloud_window", {}).get("done"):
         return
     if "cloud_window" not in state:
-        _mask_the_cloud()
+        _hide_the_cloud()
         state["cloud_window"] = {"floor": float(floor_z), "every": every, "done": False,
                                  "installed_at_step": int(O.iter)}
-    _collider().avoidSelfInteractionMask = CLOUD_BIT       # a static of Collider: not saved
     d_max = 2.0 * max(b.shape.radius for b in _grains())
     setattr(__main__, ENGINE, lambda: step(state, every, d_max))
     O.engines = O.engines + [PyRunner(command=ENGINE + "()", iterPeriod=every, label=ENGINE)]
@@ -157,15 +156,14 @@ def install(params, state, floor_z=0.0):
 
 
 def finish(state):
-    """End the device: every grain active, no self-masking, the engine removed."""
+    """End the device: every grain bounded again (the collider re-sorts), the engine removed."""
     n = 0
     for b in _grains():
-        if b.groupMask != ACTIVE:
-            b.groupMask = ACTIVE
+        if not b.bounded:
+            b.bounded = True
             n += 1
     if n:
         _resort()
-    _collider().avoidSelfInteractionMask = 0
     O.engines = [e for e in O.engines if getattr(e, "label", "") != ENGINE]
     if "cloud_window" in state:
         state["cloud_window"].update(done=True, cloud=0, woken_at_finish=n, ended_at_step=int(O.iter))
