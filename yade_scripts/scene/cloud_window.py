@@ -11,13 +11,13 @@ Rule (``numerics.cloud_window_every`` = K > 0; 0 = off). Every grain starts in t
 bounding box (``Body.bounded`` False), so the collider neither sorts nor pairs it and the
 InteractionLoop never sees it; NewtonIntegrator moves it as before. Every K steps a cloud grain
 becomes active (bounded again) when its bottom is below the local front + margin: front = the
-highest top of the active grains in its column and the eight around it (square columns
-Dmax + margin wide, so any grain it could touch is among them; the floor where there is none), margin = 2 (v_cloud + v_active) K dt + 0.1 Dmax, twice the distance a cloud grain
-and an active grain could close in K steps at the largest speeds seen. Then the collider re-sorts
-at once, so that pairs of grains activated together get their interactions. When no cloud grain
-is left the device ends. The safety is in the rule: a cloud grain has no bound, so nothing
-would stop a grain that reached it unwoken (the tests check that no two grains overlap without
-a contact).
+highest top of the active grains in its column and the eight around it (square columns Dmax +
+margin wide, so any grain it could touch is among them; the floor where there is none), margin = 2
+(v_cloud + v_active) K dt + 0.1 Dmax, twice the distance a cloud grain and an active grain could
+close in K steps at the largest speeds seen. Then the collider re-sorts at once, so that pairs of
+grains activated together get their interactions. When no cloud grain is left the device ends. The
+safety is in the rule: a cloud grain has no bound, so nothing would stop a grain that reached it
+unwoken (the tests check that no two grains overlap without a contact).
 
 So the trajectories are those of the full deposit (free fall is integrated by the same
 NewtonIntegrator, local damping included); what differs is only the order of force summation
