@@ -3,6 +3,7 @@
 #
 #   ./run_all.sh                 main job (installs what it needs, then specimens, analysis, repose sweep, report)
 #   ./run_all.sh test            set up (yade, the venv, slurm for its tests) and run the whole test suite
+#   ./run_all.sh paper [--status] both paper-scale specimens (30 cm cube), the paper's analysis, the report -> results/paper_scale/
 #   ./run_all.sh specimen ...    one cubic specimen   (see --help)
 #   ./run_all.sh repose ...      one angle-of-repose test (see --help)
 #   ./run_all.sh effects         list the physical effects (plug-ins) a run can switch on
@@ -136,6 +137,59 @@ main_report() {
     say "report: $ROOT/runs/report/specimens_quick/report.html (and report.md beside it)"
 }
 
+paper_job() {
+    # Both paper-scale specimens (a yade-batch table, one job per core, resumable: a rerun skips
+    # what is exported and resumes what was killed), then the paper's analysis settings (cmc of
+    # 12 Dmax, 1e7 Monte Carlo points, PSD with 1e6, the cmc-size study), the comparison with
+    # the paper's values and the report, into the committed results folder (docs/specimen.md
+    # "Paper scale"). Options: --table T, --results DIR, --points N, --psd-points N, --status,
+    # --cmc-edge-fit (specimens smaller than the paper's cube: the largest cmc that fits).
+    local table=params/batch/specimens_paper.table results=results/paper_scale points=1e7 psd=1e6 status= cmc=()
+    while [ $# -gt 0 ]; do
+        case "$1" in
+            --table) table=$2; shift 2 ;;
+            --results) results=$2; shift 2 ;;
+            --points) points=$2; shift 2 ;;
+            --psd-points) psd=$2; shift 2 ;;
+            --status) status=1; shift ;;
+            --cmc-edge-fit) cmc=(--cmc-edge-fit); shift ;;
+            *) say "error: paper: unknown option '$1' (--table T, --results DIR, --points N, --psd-points N, --status, --cmc-edge-fit)"; exit 2 ;;
+        esac
+    done
+    [ -f "$table" ] || { say "error: paper: --table $table: no such file"; exit 2; }
+    local r runs=() names=() base=${SCORIA_RUNS:-runs}      # $SCORIA_RUNS moves runs/ (scene/table.py)
+    while read -r r; do names+=("$(basename "$r")"); runs+=("$base/${r#runs/}"); done < <(table_runs "$table")
+    if [ -n "$status" ]; then
+        # the last progress line of each row's log: stage, step, criterion and time left
+        local i log
+        for i in "${!runs[@]}"; do
+            log=$(dirname "${runs[$i]}")/specimen.py.${names[$i]}.log
+            if [ -f "${runs[$i]}/meta.yaml" ] && [ -f "${runs[$i]}/spheres.txt" ]; then echo "${names[$i]}: exported"
+            elif [ -f "$log" ]; then echo "${names[$i]}: $(grep '^\[specimen' "$log" | tail -1)"
+            else echo "${names[$i]}: not started"; fi
+        done
+        return
+    fi
+    ensure_yade; ensure_venv
+    launch batch "$table"
+    local i
+    for i in "${!runs[@]}"; do
+        [ -f "${runs[$i]}/spheres.txt" ] || { say "error: ${runs[$i]} not exported (see its log; rerun ./run_all.sh paper to resume)"; exit 1; }
+    done
+    mkdir -p "$results"
+    for i in "${!runs[@]}"; do
+        local res=$results/${names[$i]}
+        mkdir -p "$res"
+        scoria analyze "${runs[$i]}" --points "$points" --psd-points "$psd" "${cmc[@]}" --out "$res/analysis"
+        cp "${runs[$i]}/meta.yaml" "$res/meta.yaml"
+        gzip -9 -c "${runs[$i]}/spheres.txt" > "$res/spheres.txt.gz.part" && mv "$res/spheres.txt.gz.part" "$res/spheres.txt.gz"
+    done
+    local rows=("${names[@]/#/$results/}")
+    scoria compare params/measurements/paper.yaml "${rows[@]}" --out "$results/compare" --no-history
+    scoria report "${rows[@]}" --compare "$results/compare" --out "$results/report"
+    say "paper scale: $ROOT/$results/report/report.html (and report.md beside it)"
+}
+
 cmd=${1:-main}
 [ $# -gt 0 ] && shift
 case "$cmd" in
@@ -156,8 +210,9 @@ case "$cmd" in
             *) ensure_yade ;;
         esac
         launch batch "$@" ;;
+    paper) paper_job "$@" ;;
     specimen|repose|effects) ensure_yade; launch "$cmd" "$@" ;;
     scoria) ensure_venv; scoria "$@" ;;
-    -h|--help|help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//' ;;
+    -h|--help|help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//' ;;
     *) say "error: unknown command '$cmd' (try ./run_all.sh --help)"; exit 2 ;;
 esac
