@@ -2,12 +2,15 @@
 
 Run (headless; -jN sets YADE's OpenMP threads):
     yade -jN -n -x yade_scripts/profile_checkpoint.py RUN_DIR N_STEPS OUT.json [verlet=V] [cloud_window=K]
+        [collider.ATTR=VALUE ...]
 
 verlet=V (optional; a bare number means the same): the collider's verletDist for the timed steps
 (m; negative: a fraction of the smallest radius, YADE's convention), to measure what the potential
 interactions cost. cloud_window=K (optional, a deposit checkpoint): the deposit device of
 scene/cloud_window.py, checked every K steps, installed on the loaded scene (grains still in the
-cloud's rigid fall are masked), whatever the run's own params say.
+cloud's rigid fall are hidden), whatever the run's own params say. collider.ATTR=VALUE: an
+attribute of the InsertionSortCollider for the timed steps (e.g. collider.targetInterv=-1, the
+same sweep distance for every grain; YADE's default 100 shrinks the sweep of slow grains).
 
 Loads RUN_DIR/.checkpoint (scene.yade.gz, state.json, params.yaml: a specimen killed or still
 running), puts back the Python engines of the stage it was in (scene/protocol.py; a loaded scene
@@ -26,7 +29,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 import yaml  # noqa: E402
 
 
-USAGE = "usage: yade -jN -n -x profile_checkpoint.py RUN_DIR N_STEPS OUT.json [verlet=V] [cloud_window=K]"
+USAGE = ("usage: yade -jN -n -x profile_checkpoint.py RUN_DIR N_STEPS OUT.json [verlet=V] [cloud_window=K] "
+         "[collider.ATTR=VALUE ...]")
 
 
 def _options(args):
@@ -39,6 +43,11 @@ def _options(args):
                 opts["verlet"] = float(value)
             except ValueError:
                 raise ValueError(f"verlet: a number (m, or negative: a fraction of Rmin), got {value!r}") from None
+        elif key.startswith("collider."):
+            try:
+                opts.setdefault("collider", {})[key.split(".", 1)[1]] = float(value)
+            except ValueError:
+                raise ValueError(f"{key}: a number, got {value!r}") from None
         elif key == "cloud_window":
             if not value.isdigit() or int(value) < 1:
                 raise ValueError(f"cloud_window: a whole number of steps >= 1, got {value!r}")
@@ -90,10 +99,14 @@ def main():
         cloud_window.install(params, state)
     threads = O.numThreads           # yade -jN
     n_spheres = sum(1 for b in O.bodies if isinstance(b.shape, Sphere))
-    if verlet is not None:
-        for e in O.engines:
-            if type(e).__name__ == "InsertionSortCollider":
+    for e in O.engines:
+        if type(e).__name__ == "InsertionSortCollider":
+            if verlet is not None:
                 e.verletDist = verlet
+            for attr, value in opts.get("collider", {}).items():
+                if not hasattr(e, attr):
+                    raise SystemExit(f"error: InsertionSortCollider has no attribute {attr!r}")
+                setattr(e, attr, type(getattr(e, attr))(value))
     O.run(10, True)                 # the collider's first sort and any lazy setup: not timed
     O.timingEnabled = True
     timing.reset()
@@ -113,7 +126,7 @@ def main():
            "real_interactions": int(sum(1 for i in O.interactions if i.isReal)),
            "interactions": len(O.interactions),       # real + potential (bounding boxes overlap)
            "collider": {k: getattr(c, k) for c in O.engines if type(c).__name__ == "InsertionSortCollider"
-                        for k in ("verletDist", "numAction")},
+                        for k in ("verletDist", "numAction", "targetInterv", "minSweepDistFactor")},
            "cloud_window": state.get("cloud_window"),
            "dt": float(O.dt), "wall_s": wall, "steps_per_s": (O.iter - i0) / wall,
            "particle_steps_per_s": n_spheres * (O.iter - i0) / wall,
