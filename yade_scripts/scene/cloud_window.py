@@ -11,13 +11,14 @@ Rule (``numerics.cloud_window_every`` = K > 0; 0 = off). Every grain starts in t
 bounding box (``Body.bounded`` False), so the collider neither sorts nor pairs it and the
 InteractionLoop never sees it; NewtonIntegrator moves it as before. Every K steps a cloud grain
 becomes active (bounded again) when its bottom is below the local front + margin: front = the
-highest top of the active grains in its column and the eight around it (square columns Dmax +
-margin wide, so any grain it could touch is among them; the floor where there is none), margin = 2
-(v_cloud + v_active) K dt + 0.1 Dmax, twice the distance a cloud grain and an active grain could
-close in K steps at the largest speeds seen. Then the collider re-sorts at once, so that pairs of
-grains activated together get their interactions. When no cloud grain is left the device ends. The
-safety is in the rule: a cloud grain has no bound, so nothing would stop a grain that reached it
-unwoken (the tests check that no two grains overlap without a contact).
+highest top of the disturbed grains (active and no longer moving with the cloud) in its column and
+the eight around it (square columns Dmax + margin wide, so any grain it could touch is among them;
+the floor where there is none), margin = 2 v_rel K dt + 0.1 Dmax, v_rel the largest speed of a
+disturbed grain relative to the cloud: twice the distance they could close in K steps. Then the
+collider re-sorts at once, so that pairs of grains activated together get their interactions. When
+no cloud grain is left the device ends. The safety is in the rule: a cloud grain has no bound, so
+nothing would stop a grain that reached it unwoken (the tests check that no two grains overlap
+without a contact).
 
 So the trajectories are those of the full deposit (free fall is integrated by the same
 NewtonIntegrator, local damping included); what differs is only the order of force summation
@@ -35,6 +36,10 @@ from yade import O
 from yade.wrapper import Sphere
 
 ENGINE = "_scoria_cloud_window"
+#: grains woken above the disturbed front beyond the distance it can travel in K steps (in Dmax):
+#: a woken grain still in the fall can be hit during the interval and pass the disturbance on to
+#: the grains resting on it; with 0.1 Dmax a smoke trajectory lost a contact within 3,000 steps
+SKIN = 2.0
 
 
 def _collider():
@@ -102,18 +107,25 @@ def step(state, every, d_max):
     rows = []
     for b in grains:
         st = b.state
-        p = st.pos
-        rows.append((p[0], p[1], p[2], b.shape.radius, st.vel.norm(), b.bounded))
+        p, v = st.pos, st.vel
+        rows.append((p[0], p[1], p[2], b.shape.radius, v[0], v[1], v[2], b.bounded))
     a = np.array(rows)
-    active = a[:, 5] > 0
+    active = a[:, 7] > 0
     cloud = np.flatnonzero(~active)
-    v_active = a[active, 4].max(initial=0.0)
-    v_cloud = a[~active, 4].max(initial=0.0)
-    margin = 2.0 * (v_cloud + v_active) * every * O.dt + 0.1 * d_max
+    if cloud.size == 0:
+        finish(state)
+        return 0
+    v_cloud = a[cloud[0], 4:7]           # the cloud falls as one: every cloud grain has it
+    rel = np.linalg.norm(a[:, 4:7] - v_cloud, axis=1)
+    # only a grain that no longer moves with the cloud can close in on it: a woken grain still
+    # in the rigid fall is no front (counting it let the front climb one layer per check)
+    disturbed = active & (rel > 1e-9 * max(float(np.linalg.norm(v_cloud)), 1e-9))
+    v_rel = rel[disturbed].max(initial=0.0)
+    margin = 2.0 * v_rel * every * O.dt + SKIN * d_max
     # contacts across a column boundary: a cloud grain can touch only grains whose centres lie
     # within Dmax + margin horizontally, i.e. in its cell or a neighbour when cells are that wide
-    front = _column_front(a[active, 0], a[active, 1], a[active, 2] + a[active, 3], d_max + margin,
-                          state["cloud_window"]["floor"])
+    front = _column_front(a[disturbed, 0], a[disturbed, 1], a[disturbed, 2] + a[disturbed, 3],
+                          d_max + margin, state["cloud_window"]["floor"])
     bottom = a[cloud, 2] - a[cloud, 3]
     wake = cloud[bottom < front(a[cloud, 0], a[cloud, 1]) + margin]
     woken = 0
@@ -127,8 +139,8 @@ def step(state, every, d_max):
     left = int(cloud.size) - woken
     if woken:
         _resort()
-    state["cloud_window"].update(cloud=left, margin=float(margin),
-                                 front_max=float((a[active, 2] + a[active, 3]).max(initial=0.0)))
+    top = a[disturbed, 2] + a[disturbed, 3]
+    state["cloud_window"].update(cloud=left, margin=float(margin), front_max=float(top.max(initial=0.0)))
     if left == 0:
         finish(state)
     return woken
