@@ -65,7 +65,10 @@ def test_a_smoke_specimen_built_with_the_window_has_no_overlap_without_a_contact
     c, r = s[:, :3], s[:, 3]
     pairs = cKDTree(c).query_pairs(2 * r.max(), output_type="ndarray")
     gap = np.linalg.norm(c[pairs[:, 0]] - c[pairs[:, 1]], axis=1) - r[pairs[:, 0]] - r[pairs[:, 1]]
-    overlapping = {tuple(p) for p in pairs[gap < 0]}
+    # a contact made by the very last step has no interaction yet: measured 5.8e-12 m (seed 4);
+    # equilibrium contacts overlap by 1e-8-6e-8 m, a grain passing through another by ~mm
+    deep = gap < -1e-9
+    overlapping = {tuple(p) for p in pairs[deep]}
     rows = np.loadtxt(out / "contacts.csv", delimiter=",", skiprows=1, usecols=(0, 1), ndmin=2).astype(int)
     contacts = {tuple(sorted(x)) for x in rows}
     assert overlapping <= contacts, f"overlaps without a contact: {sorted(overlapping - contacts)[:5]}"
