@@ -57,6 +57,10 @@ numerics:
   # the pile are kept from seeing each other (collider masks; they fall in rigid translation, so
   # those pairs never touch and only cost time); 0 = off
   cloud_window_every: 0
+  # InsertionSortCollider.targetInterv: 100 = YADE's default (slow grains get a short sweep, the
+  # collider runs whenever one of them moves); -1 = every grain sweeps verletDist (collision
+  # detection is exact either way; only how often the collider runs and how many pairs it keeps)
+  collider_target_interv: 100
   # time-saving device of the final stage: it ends when the skeleton (grains with >= 2 contacts)
   # meets the kinetic-energy criterion and all grains, caged rattlers included, are below this
   # factor x the criterion's ratio (1 = the plain criterion; validated: docs/specimen.md)

@@ -19,5 +19,9 @@ numerics:
   # validated by a paper-size run
   unload_release_steps: 5000
   dt_safety: 0.6             # as validated with the device in the study
+  # every grain sweeps the full verletDist: at deposit step 33,500 the collider ran every 1.6 steps
+  # (47 % of a step) with YADE's default 100, and the step rate rose 2.23 x with -1; contacts are
+  # detected exactly either way (trajectory equal to 2.9e-11 m after 8,000 quick steps; docs/specimen.md)
+  collider_target_interv: -1
 run:
   checkpoint_interval_s: 600.0

@@ -13,6 +13,7 @@ grains overlapping without a contact.
 import os
 
 import numpy as np
+import pytest
 from scipy.spatial import cKDTree
 
 from conftest import ROOT, launch, need_yade, run_yade_probe
@@ -31,27 +32,47 @@ lib = {"__name__": "specimen_lib"}
 exec(compile(src.replace("\nmain()\nsys.exit(0)\n", "\n"), "specimen.py", "exec"), lib)
 params = P.resolve("specimen", "sample1", "smoke", sets=["seed=3"])
 out = {}
-for every in (0, 50):
+for every, interv in ((0, 100), (50, 100), (0, -1)):
     params["numerics"]["cloud_window_every"] = every
+    params["numerics"]["collider_target_interv"] = interv
     state = lib["build"](params, spec_from_params(params))
+    out[f"interv_{every}_{interv}"] = [e.targetInterv for e in O.engines if type(e).__name__ == "InsertionSortCollider"]
     cloud_window.install(params, state)
     O.run(50, True)
-    out[f"pairs_at_50_{every}"] = len(O.interactions)
-    out[f"cloud_at_50_{every}"] = state.get("cloud_window", {}).get("cloud")
+    if interv == 100:
+        out[f"pairs_at_50_{every}"] = len(O.interactions)
+        out[f"cloud_at_50_{every}"] = state.get("cloud_window", {}).get("cloud")
     O.run(2450, True)
-    out[f"pos_{every}"] = [[b.state.pos[i] for i in range(3)] for b in O.bodies if isinstance(b.shape, Sphere)]
+    out[f"pos_{every}_{interv}"] = [[b.state.pos[i] for i in range(3)] for b in O.bodies if isinstance(b.shape, Sphere)]
     out[f"done_{every}"] = state.get("cloud_window", {}).get("done")
     out[f"unbounded_{every}"] = sum(1 for b in O.bodies if not b.bounded)
 print("PROBE_JSON " + json.dumps(out))
 '''
 
 
-def test_the_cloud_window_leaves_the_trajectory_as_it_was(tmp_path):
-    res = run_yade_probe(tmp_path, f"ROOT = {ROOT!r}\n", PROBE, timeout=600)
+@pytest.fixture(scope="module")
+def probe(tmp_path_factory):
+    """The probe's results: the same smoke cloud without a device, with the cloud window, with
+    the collider's uniform sweep (one yade process)."""
+    return run_yade_probe(tmp_path_factory.mktemp("devices"), f"ROOT = {ROOT!r}\n", PROBE, timeout=600)
+
+
+def test_the_cloud_window_leaves_the_trajectory_as_it_was(probe):
+    res = probe
     assert res["cloud_at_50_50"] > 0 and res["pairs_at_50_50"] < 0.8 * res["pairs_at_50_0"], \
         "the device masked the cloud and removed its pairs"
     assert res["done_50"] is True and res["unbounded_50"] == 0, "every grain woken, the device ended"
-    dx = np.abs(np.array(res["pos_0"]) - np.array(res["pos_50"])).max()
+    dx = np.abs(np.array(res["pos_0_100"]) - np.array(res["pos_50_100"])).max()
+    assert dx < 1e-6, f"positions differ by {dx:.3g} m after 2,500 steps"
+
+
+def test_the_collider_sweep_setting_is_applied_and_leaves_the_trajectory_as_it_was(probe):
+    """numerics.collider_target_interv -1 (every grain sweeps the full verletDist) changes how often
+    the collider runs, never which contacts exist (measured on quick: 2.9e-11 m after 8,000 steps,
+    where the 1e-13 m nudge gives 1.4e-6 m)."""
+    res = probe
+    assert res["interv_0_100"] == [100] and res["interv_0_-1"] == [-1]
+    dx = np.abs(np.array(res["pos_0_100"]) - np.array(res["pos_0_-1"])).max()
     assert dx < 1e-6, f"positions differ by {dx:.3g} m after 2,500 steps"
 
 
