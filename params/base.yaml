@@ -61,6 +61,9 @@ numerics:
   # collider runs whenever one of them moves); -1 = every grain sweeps verletDist (collision
   # detection is exact either way; only how often the collider runs and how many pairs it keeps)
   collider_target_interv: 100
+  collider_verlet_dist: -0.5 # InsertionSortCollider.verletDist (m; negative = that fraction of the smallest
+                             # radius, YADE's convention and default): a longer sweep means rarer collider runs
+                             # and more pairs for the InteractionLoop to evaluate
   # time-saving device of the final stage: it ends when the skeleton (grains with >= 2 contacts)
   # meets the kinetic-energy criterion and all grains, caged rattlers included, are below this
   # factor x the criterion's ratio (1 = the plain criterion; validated: docs/specimen.md)

@@ -19,9 +19,11 @@ numerics:
   # validated by a paper-size run
   unload_release_steps: 5000
   dt_safety: 0.6             # as validated with the device in the study
-  # every grain sweeps the full verletDist: at deposit step 33,500 the collider ran every 1.6 steps
-  # (47 % of a step) with YADE's default 100, and the step rate rose 2.23 x with -1; contacts are
-  # detected exactly either way (trajectory equal to 2.9e-11 m after 8,000 quick steps; docs/specimen.md)
+  # the collider's sweeps: at deposit step 33,500 YADE's defaults (targetInterv 100, verletDist
+  # 0.5 Rmin) ran the collider every 1.6 steps (45 % of a step); every grain sweeping the same
+  # 0.2 Rmin measured 1.77 x the step rate (1.60-1.94, 2 rounds; -1 alone 1.49 x). Contacts are
+  # detected exactly either way (docs/specimen.md "Paper scale")
   collider_target_interv: -1
+  collider_verlet_dist: -0.2
 run:
   checkpoint_interval_s: 600.0

@@ -32,9 +32,10 @@ lib = {"__name__": "specimen_lib"}
 exec(compile(src.replace("\nmain()\nsys.exit(0)\n", "\n"), "specimen.py", "exec"), lib)
 params = P.resolve("specimen", "sample1", "smoke", sets=["seed=3"])
 out = {}
-for every, interv in ((0, 100), (50, 100), (0, -1)):
+for every, interv in ((0, 100), (50, 100), (0, -1), (0, -2)):
     params["numerics"]["cloud_window_every"] = every
-    params["numerics"]["collider_target_interv"] = interv
+    params["numerics"]["collider_target_interv"] = max(interv, -1)
+    params["numerics"]["collider_verlet_dist"] = -0.2 if interv == -2 else -0.5
     state = lib["build"](params, spec_from_params(params))
     out[f"interv_{every}_{interv}"] = [e.targetInterv for e in O.engines if type(e).__name__ == "InsertionSortCollider"]
     cloud_window.install(params, state)
@@ -67,13 +68,15 @@ def test_the_cloud_window_leaves_the_trajectory_as_it_was(probe):
 
 
 def test_the_collider_sweep_setting_is_applied_and_leaves_the_trajectory_as_it_was(probe):
-    """numerics.collider_target_interv -1 (every grain sweeps the full verletDist) changes how often
-    the collider runs, never which contacts exist (measured on quick: 2.9e-11 m after 8,000 steps,
-    where the 1e-13 m nudge gives 1.4e-6 m)."""
+    """numerics.collider_target_interv -1 (every grain sweeps the full verletDist) and a shorter
+    collider_verlet_dist change how often the collider runs, never which contacts exist (measured
+    on quick after 8,000 steps: 2.9e-11 m and 1.2e-5 m, where a 1e-13 m nudge of every grain gives
+    5.5e-4 m and of the lowest one 1.4e-6 m)."""
     res = probe
     assert res["interv_0_100"] == [100] and res["interv_0_-1"] == [-1]
-    dx = np.abs(np.array(res["pos_0_100"]) - np.array(res["pos_0_-1"])).max()
-    assert dx < 1e-6, f"positions differ by {dx:.3g} m after 2,500 steps"
+    for variant in ("pos_0_-1", "pos_0_-2"):         # the uniform sweep; and with verletDist 0.2 Rmin
+        dx = np.abs(np.array(res["pos_0_100"]) - np.array(res[variant])).max()
+        assert dx < 1e-6, f"{variant}: positions differ by {dx:.3g} m after 2,500 steps"
 
 
 def test_a_smoke_specimen_built_with_the_window_has_no_overlap_without_a_contact(tmp_path):

@@ -92,7 +92,8 @@ def build_engines(spec, params, gravity=GRAVITY):
         # in a deposit some grain always outruns its sweep and the collider ran every 1.6 steps
         # (47 % of a paper-scale step); -1 gives every grain the full verletDist (docs/specimen.md)
         InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb(), Bo1_Facet_Aabb()],
-                              targetInterv=int(params["numerics"]["collider_target_interv"])),
+                              targetInterv=int(params["numerics"]["collider_target_interv"]),
+                              verletDist=float(params["numerics"]["collider_verlet_dist"])),
         InteractionLoop(
             [Ig2_Sphere_Sphere_ScGeom6D(), Ig2_Box_Sphere_ScGeom6D(), Ig2_Facet_Sphere_ScGeom6D()],
             [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(**spec.ip2)],

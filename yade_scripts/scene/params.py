@@ -71,6 +71,7 @@ RANGES = {
     "numerics.handover_skeleton_ke_factor": (0.0, None, "-", False),
     "numerics.cloud_window_every": (0, None, "steps", True),
     "numerics.collider_target_interv": (-1, None, "steps", True),
+    "numerics.collider_verlet_dist": (-10.0, 1.0, "m or -Rmin", True),
     "numerics.final_rattler_ke_factor": (1.0, None, "-", True),
     "specimen.box_side": (0.0, None, "m", False),
     "specimen.target_height": (0.0, None, "m", False),
