@@ -65,7 +65,10 @@ def export_specimen(params, spec, state, eq, out_dir):
                               domain={"min": [0.0, 0.0, 0.0], "max": [side, side, top]},
                               box={"min": [0.0, 0.0, 0.0], "max": [side, side, state["box_top"]]})
     meta["time_saving"].update(dt_deposit=state["dt_deposit"],
-                               unloaded_to_real_density="final_equilibrium" in state
+                               # at the real density from the final stage on (a snapshot of
+                               # run.snapshot_final_ke_factor is taken inside it)
+                               unloaded_to_real_density=("final_equilibrium" in state
+                                                         or state.get("stage") == "final")
                                and params["numerics"]["density_scaling"] > 1.0,
                                final_stage=state.get("final_stage"),
                                unload_steps_per_halving=params["numerics"]["unload_steps"],

@@ -14,6 +14,8 @@ contact's normal (twisting resistance is off, and a twist moves nothing). Also: 
 damping are the final-stage ones, and entering the stage twice (a resumed run) leaves one quench
 engine.
 """
+import os
+
 import pytest
 
 from conftest import ROOT, run_yade_probe
@@ -219,6 +221,21 @@ def test_final_rattler_ke_factor_stops_where_the_snapshot_of_the_same_trajectory
     assert "grains with >= 2 contacts" in early["equilibrium"]["criterion"]
     assert early["equilibrium"]["kinetic_energy_ratio_max"] == 10 * end["equilibrium"]["kinetic_energy_ratio_max"]
     assert early["steps"] <= end["steps"]
+    assert early["time_saving"]["unloaded_to_real_density"] is True, "the snapshot is at the real density"
     assert dev["steps"] == early["steps"], (dev["steps"], early["steps"])
     assert np.array_equal(np.loadtxt(short / "spheres.txt"), np.loadtxt(full / "early_stop" / "spheres.txt"))
     assert not (short / "early_stop").exists()
+    # the study that validates the factor reads such pairs; a folder not exported yet is pending
+    import json
+    import subprocess
+    import sys
+    study = os.path.join(ROOT, "studies", "final_stage_study.py")
+    res = subprocess.run([sys.executable, study, "--device", str(full), str(tmp_path / "later"),
+                          "--out", str(tmp_path / "study"), "--points", "2e5"], capture_output=True, text=True,
+                         timeout=600)
+    assert res.returncode == 0, res.stdout + res.stderr
+    summary = json.loads((tmp_path / "study" / "summary.json").read_text())
+    assert summary["pending"] == [str(tmp_path / "later")]
+    pair = summary["runs"][str(full)]["paired"]
+    assert pair["steps_saved"] == end["steps"] - early["steps"]
+    assert abs(pair["porosity"]) <= 0.01 and abs(pair["coordination_number"]) <= 0.5

@@ -1,0 +1,200 @@
+#!/usr/bin/env python3
+"""Study (issue 14): does ending the final stage at numerics.final_rattler_ke_factor F change the specimen?
+
+Reads specimens made with ``run.snapshot_final_ke_factor=F`` (runs/queue_s8.sh and queue_s8b.sh,
+docs/running.md): each run folder holds the plain end of its final stage and ``early_stop/``, the
+same trajectory exported where the looser criterion first held. Analyses every folder that is
+exported (``scoria analyze --cmc-edge-fit``, POINTS Monte Carlo points, no PSD, no cmc-size
+study, no figures; an existing analysis with the same settings is reused) and compares:
+
+1. paired, per run: early_stop minus end, the same trajectory, so no seed scatter enters;
+2. groups: the accelerated specimens (the --device runs' early_stop) against the plain ends of
+   the --reference runs (unscaled, unaccelerated: the issue's reference), mean +- sd over seeds,
+   ``within`` = |difference| <= 2 se of the difference.
+
+Tolerance, stated before measuring (issue 14): coordination number (cmc) within 1 % of the
+reference's, cmc porosity within 0.002; Gamma(alpha), the porosity and N_c depth profiles, the
+rattler fraction and the floor load within the seed scatter. Steps saved are printed per run.
+Runs not exported yet are listed as pending, not guessed at.
+
+Run (any Python with the project's venv built):
+    python3 studies/final_stage_study.py --device runs/studies/final_ke_factor_quick/sample1_seed*
+        --reference runs/studies/final_ke_factor_quick/sample1_reference_seed* --out DIR [--points 1e6]
+Writes DIR/summary.json.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+from model_error_loop_study import scoria  # noqa: E402
+
+EARLY = "early_stop"
+SCALARS = ("coordination_number", "coordination_number_all", "porosity", "rattler_fraction",
+           "floor_load_fraction", "porosity_lower_half")
+PROFILES = ("porosity_profile", "coordination_profile", "gamma_alpha")
+#: the issue's tolerances on the mean difference, set before measuring
+TOLERANCE = {"coordination_number": ("relative", 0.01), "porosity": ("absolute", 0.002)}
+
+
+def analyse(folder, points):
+    """analysis.json of ``folder`` (analysed now unless it already was with these settings)."""
+    out = os.path.join(folder, "analysis")
+    path = os.path.join(out, "analysis.json")
+    if os.path.isfile(path):
+        with open(path) as fh:
+            a = json.load(fh)
+        if a.get("porosity_n_points") == int(float(points)):
+            return a
+    scoria("analyze", folder, "--cmc-edge-fit", "--points", str(points), "--no-psd",
+           "--no-sensitivity", "--no-figures", "--quiet", "--out", out)
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def values(a, meta_steps):
+    """The study's quantities of one analysis: scalars and curves."""
+    v = {k: a.get(k) for k in SCALARS if k in a}
+    v["coordination_number_all"] = a["coordination_all"]["coordination_number"]
+    v["porosity_profile"] = a["porosity_profile"]["porosity"]
+    v["coordination_profile"] = a["coordination_profile"]["coordination_number"]
+    v["gamma_alpha"] = a["gamma_alpha"]["gamma"]
+    v["steps"] = meta_steps
+    return v
+
+
+def steps_of(folder):
+    import yaml
+    with open(os.path.join(folder, "meta.yaml")) as fh:
+        return int(yaml.safe_load(fh)["steps"])
+
+
+def scaled_but_marked_unscaled(early):
+    """The density scaling s when ``early`` (an early_stop export, always taken in the final stage
+    at the real density) says it was not unloaded: the code of the first validation queues
+    (7dae5ce, 2026-12-17) wrote that flag wrong for snapshots, so scoria weighed their grains s x
+    too heavy and the floor load came out s x too small; else None."""
+    import yaml
+    with open(os.path.join(early, "meta.yaml")) as fh:
+        meta = yaml.safe_load(fh)
+    s = float(meta["params"]["numerics"].get("density_scaling", 1.0))
+    return s if s > 1.0 and not (meta.get("time_saving") or {}).get("unloaded_to_real_density") else None
+
+
+def exported(folder):
+    return os.path.isfile(os.path.join(folder, "meta.yaml")) and os.path.isfile(os.path.join(folder, "spheres.txt"))
+
+
+def mean_sd(xs):
+    n = len(xs)
+    m = sum(xs) / n
+    return m, (math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1)) if n > 1 else float("nan"))
+
+
+def curve_gap(a, b):
+    """Largest |a_i - b_i| over the common length of two curves."""
+    n = min(len(a), len(b))
+    return max(abs(a[i] - b[i]) for i in range(n)) if n else float("nan")
+
+
+def paired(end, early):
+    """early_stop minus end for one run."""
+    d = {k: early[k] - end[k] for k in SCALARS if end.get(k) is not None and early.get(k) is not None}
+    d.update({f"{k}_max_gap": curve_gap(end[k], early[k]) for k in PROFILES})
+    d["steps_saved"] = end["steps"] - early["steps"]
+    d["steps_fraction_kept"] = early["steps"] / end["steps"]
+    return d
+
+
+def within_tolerance(q, diff, ref_mean):
+    kind, tol = TOLERANCE[q]
+    return abs(diff) <= (tol * abs(ref_mean) if kind == "relative" else tol)
+
+
+def group_comparison(acc, ref):
+    """{quantity: means, sds, difference, 2 se, within (scatter), within_tolerance (if stated)}."""
+    out = {}
+    for q in SCALARS:
+        xa = [r[q] for r in acc if r.get(q) is not None]
+        xr = [r[q] for r in ref if r.get(q) is not None]
+        if not xa or not xr:
+            continue
+        ma, sa = mean_sd(xa)
+        mr, sr = mean_sd(xr)
+        sa = sr if math.isnan(sa) else sa
+        sr = sa if math.isnan(sr) else sr
+        se2 = 2 * math.sqrt(sa ** 2 / len(xa) + sr ** 2 / len(xr)) if not math.isnan(sa) else float("nan")
+        row = {"accelerated_mean": ma, "accelerated_sd": sa, "n_accelerated": len(xa),
+               "reference_mean": mr, "reference_sd": sr, "n_reference": len(xr),
+               "difference": ma - mr, "two_se": se2, "within_scatter": abs(ma - mr) <= se2}
+        if q in TOLERANCE:
+            row["within_tolerance"] = within_tolerance(q, ma - mr, mr)
+        out[q] = row
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--device", nargs="+", required=True, help="run folders of the device protocol")
+    ap.add_argument("--reference", nargs="*", default=[], help="run folders of the unscaled references")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--points", default="1e6")
+    a = ap.parse_args(argv)
+    for folder in a.device + a.reference:
+        if os.path.exists(folder) and not os.path.isdir(folder):
+            print(f"error: {folder}: not a run folder", file=sys.stderr)
+            return 2
+    if os.path.exists(a.out) and not os.path.isdir(a.out):
+        print(f"error: --out {a.out}: exists and is no folder", file=sys.stderr)
+        return 2
+    runs, pending = {}, []
+    for role, folders in (("device", a.device), ("reference", a.reference)):
+        for folder in folders:
+            early = os.path.join(folder, EARLY)
+            if not (exported(folder) and exported(early)):
+                pending.append(folder)
+                continue
+            end_v = values(analyse(folder, a.points), steps_of(folder))
+            early_v = values(analyse(early, a.points), steps_of(early))
+            s = scaled_but_marked_unscaled(early)
+            if s and early_v.get("floor_load_fraction") is not None:
+                early_v["floor_load_fraction"] *= s
+            runs[folder] = {"role": role, "end": end_v, "early_stop": early_v, "paired": paired(end_v, early_v)}
+    summary = {"points": a.points, "tolerance": TOLERANCE, "pending": pending, "runs": runs}
+    print(f"{len(runs)} runs analysed, {len(pending)} pending: {', '.join(os.path.basename(p) for p in pending) or '-'}")
+    print(f"{'run':36s} {'dN_c cmc':>9s} {'dN_c all':>9s} {'dn cmc':>8s} {'d rattl':>8s} {'d floor':>8s}"
+          f" {'n prof':>7s} {'Nc prof':>7s} {'Gamma':>7s} {'steps kept':>10s}")
+    for folder, r in runs.items():
+        p = r["paired"]
+        print(f"{os.path.basename(folder) + ' (' + r['role'] + ')':36s} {p.get('coordination_number', float('nan')):9.4f}"
+              f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
+              f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
+              f" {p['porosity_profile_max_gap']:7.4f} {p['coordination_profile_max_gap']:7.3f}"
+              f" {p['gamma_alpha_max_gap']:7.3f} {p['steps_fraction_kept']:10.2f}")
+    acc = [r["early_stop"] for r in runs.values() if r["role"] == "device"]
+    ref = [r["end"] for r in runs.values() if r["role"] == "reference"]
+    if acc and ref:
+        cmp_ = group_comparison(acc, ref)
+        summary["accelerated_vs_reference"] = cmp_
+        print(f"\naccelerated (device, early_stop; {len(acc)} seeds) against the reference (plain end; {len(ref)} seeds)")
+        for q, c in cmp_.items():
+            tol = ("" if "within_tolerance" not in c else
+                   f"  tolerance {'met' if c['within_tolerance'] else 'NOT met'}")
+            print(f"{q:26s} {c['accelerated_mean']:8.4f} +- {c['accelerated_sd']:<7.2g} {c['reference_mean']:8.4f} +- "
+                  f"{c['reference_sd']:<7.2g} diff {c['difference']:+8.4f} (2 se {c['two_se']:.3g}: "
+                  f"{'within' if c['within_scatter'] else 'NOT within'}){tol}")
+    os.makedirs(a.out, exist_ok=True)
+    tmp = os.path.join(a.out, "summary.json.part")
+    with open(tmp, "w") as fh:
+        json.dump(summary, fh, indent=1)
+    os.replace(tmp, os.path.join(a.out, "summary.json"))
+    print(f"written {os.path.join(a.out, 'summary.json')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
