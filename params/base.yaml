@@ -104,6 +104,7 @@ run:
   progress_interval_s: 10.0  # progress line at least this often (wall time)
   checkpoint_interval_s: 0.0 # O.save into DIR/.checkpoint every this many s (0 = off)
   # validation of numerics.final_rattler_ke_factor: the first time the final stage meets the
-  # criterion with this factor, the packing is exported to DIR/early_stop/ and the run goes on to
-  # its own criterion (the same trajectory, so the pair differs only by where it stopped); null = off
+  # criterion with factor F, the packing is exported to DIR/early_stop_fF/ and the run goes on to
+  # its own criterion (the same trajectory, so the pair differs only by where it stopped); a number,
+  # a list of numbers > 1 (one snapshot each), or null = off
   snapshot_final_ke_factor: null

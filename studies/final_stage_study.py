@@ -1,16 +1,17 @@
 #!/usr/bin/env python3
 """Study (issue 14): does ending the final stage at numerics.final_rattler_ke_factor F change the specimen?
 
-Reads specimens made with ``run.snapshot_final_ke_factor=F`` (runs/queue_s8.sh and queue_s8b.sh,
-docs/running.md): each run folder holds the plain end of its final stage and ``early_stop/``, the
-same trajectory exported where the looser criterion first held. Analyses every folder that is
+Reads specimens made with ``run.snapshot_final_ke_factor`` (runs/queue_s8.sh and queue_s8b.sh,
+docs/running.md): each run folder holds the plain end of its final stage and, per factor F,
+``early_stop_fF/`` (``early_stop/`` from the first code, one factor), the same trajectory
+exported where the looser criterion of F first held; F is read from the snapshot's meta.yaml. Analyses every folder that is
 exported (``scoria analyze --cmc-edge-fit``, POINTS Monte Carlo points, no PSD, no cmc-size
 study, no figures; an existing analysis with the same settings is reused) and compares:
 
-1. paired, per run: early_stop minus end, the same trajectory, so no seed scatter enters;
-2. groups: the accelerated specimens (the --device runs' early_stop) against the plain ends of
-   the --reference runs (unscaled, unaccelerated: the issue's reference), mean +- sd over seeds,
-   ``within`` = |difference| <= 2 se of the difference.
+1. paired, per run and factor: snapshot minus end, the same trajectory, so no seed scatter enters;
+2. groups, per factor: the accelerated specimens (the --device runs' snapshots) against the plain
+   ends of the --reference runs (unscaled, unaccelerated: the issue's reference), mean +- sd over
+   seeds, ``within`` = |difference| <= 2 se of the difference.
 
 Tolerance, stated before measuring (issue 14): coordination number (cmc) within 1 % of the
 reference's, cmc porosity within 0.002; Gamma(alpha), the porosity and N_c depth profiles, the
@@ -23,6 +24,7 @@ Run (any Python with the project's venv built):
 Writes DIR/summary.json.
 """
 import argparse
+import glob
 import json
 import math
 import os
@@ -85,6 +87,16 @@ def scaled_but_marked_unscaled(early):
     return s if s > 1.0 and not (meta.get("time_saving") or {}).get("unloaded_to_real_density") else None
 
 
+def factor_of(early, folder):
+    """F of a snapshot: its criterion's kinetic-energy bound over the run's own."""
+    import yaml
+    with open(os.path.join(early, "meta.yaml")) as fh:
+        loose = yaml.safe_load(fh)["equilibrium"]["kinetic_energy_ratio_max"]
+    with open(os.path.join(folder, "meta.yaml")) as fh:
+        plain = yaml.safe_load(fh)["equilibrium"]["kinetic_energy_ratio_max"]
+    return round(loose / plain, 6)
+
+
 def exported(folder):
     return os.path.isfile(os.path.join(folder, "meta.yaml")) and os.path.isfile(os.path.join(folder, "spheres.txt"))
 
@@ -102,7 +114,7 @@ def curve_gap(a, b):
 
 
 def paired(end, early):
-    """early_stop minus end for one run."""
+    """snapshot minus end for one run."""
     d = {k: early[k] - end[k] for k in SCALARS if end.get(k) is not None and early.get(k) is not None}
     d.update({f"{k}_max_gap": curve_gap(end[k], early[k]) for k in PROFILES})
     d["steps_saved"] = end["steps"] - early["steps"]
@@ -154,33 +166,43 @@ def main(argv=None):
     runs, pending = {}, []
     for role, folders in (("device", a.device), ("reference", a.reference)):
         for folder in folders:
-            early = os.path.join(folder, EARLY)
-            if not (exported(folder) and exported(early)):
+            snaps = [x for x in sorted(glob.glob(os.path.join(folder, EARLY + "*"))) if exported(x)]
+            if not exported(folder) or not snaps:
                 pending.append(folder)
                 continue
             end_v = values(analyse(folder, a.points), steps_of(folder))
-            early_v = values(analyse(early, a.points), steps_of(early))
-            s = scaled_but_marked_unscaled(early)
-            if s and early_v.get("floor_load_fraction") is not None:
-                early_v["floor_load_fraction"] *= s
-            runs[folder] = {"role": role, "end": end_v, "early_stop": early_v, "paired": paired(end_v, early_v)}
+            runs[folder] = {"role": role, "end": end_v, "snapshots": {}}
+            for early in snaps:
+                early_v = values(analyse(early, a.points), steps_of(early))
+                s = scaled_but_marked_unscaled(early)
+                if s and early_v.get("floor_load_fraction") is not None:
+                    early_v["floor_load_fraction"] *= s
+                runs[folder]["snapshots"][f"{factor_of(early, folder):g}"] = {
+                    "folder": early, "values": early_v, "paired": paired(end_v, early_v)}
     summary = {"points": a.points, "tolerance": TOLERANCE, "pending": pending, "runs": runs}
     print(f"{len(runs)} runs analysed, {len(pending)} pending: {', '.join(os.path.basename(p) for p in pending) or '-'}")
-    print(f"{'run':36s} {'dN_c cmc':>9s} {'dN_c all':>9s} {'dn cmc':>8s} {'d rattl':>8s} {'d floor':>8s}"
+    print(f"{'run, factor':36s} {'dN_c cmc':>9s} {'dN_c all':>9s} {'dn cmc':>8s} {'d rattl':>8s} {'d floor':>8s}"
           f" {'n prof':>7s} {'Nc prof':>7s} {'Gamma':>7s} {'steps kept':>10s}")
     for folder, r in runs.items():
-        p = r["paired"]
-        print(f"{os.path.basename(folder) + ' (' + r['role'] + ')':36s} {p.get('coordination_number', float('nan')):9.4f}"
-              f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
-              f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
-              f" {p['porosity_profile_max_gap']:7.4f} {p['coordination_profile_max_gap']:7.3f}"
-              f" {p['gamma_alpha_max_gap']:7.3f} {p['steps_fraction_kept']:10.2f}")
-    acc = [r["early_stop"] for r in runs.values() if r["role"] == "device"]
+        for f, snap in r["snapshots"].items():
+            p = snap["paired"]
+            name = f"{os.path.basename(folder)} ({r['role']}), F {f}"
+            print(f"{name:36s} {p.get('coordination_number', float('nan')):9.4f}"
+                  f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
+                  f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
+                  f" {p['porosity_profile_max_gap']:7.4f} {p['coordination_profile_max_gap']:7.3f}"
+                  f" {p['gamma_alpha_max_gap']:7.3f} {p['steps_fraction_kept']:10.2f}")
     ref = [r["end"] for r in runs.values() if r["role"] == "reference"]
-    if acc and ref:
+    factors = sorted({f for r in runs.values() if r["role"] == "device" for f in r["snapshots"]}, key=float)
+    summary["accelerated_vs_reference"] = {}
+    for f in factors:
+        acc = [r["snapshots"][f]["values"] for r in runs.values() if r["role"] == "device" and f in r["snapshots"]]
+        if not acc or not ref:
+            continue
         cmp_ = group_comparison(acc, ref)
-        summary["accelerated_vs_reference"] = cmp_
-        print(f"\naccelerated (device, early_stop; {len(acc)} seeds) against the reference (plain end; {len(ref)} seeds)")
+        summary["accelerated_vs_reference"][f] = cmp_
+        print(f"\naccelerated (device runs stopped at F {f}; {len(acc)} seeds) against the reference "
+              f"(plain end; {len(ref)} seeds)")
         for q, c in cmp_.items():
             tol = ("" if "within_tolerance" not in c else
                    f"  tolerance {'met' if c['within_tolerance'] else 'NOT met'}")

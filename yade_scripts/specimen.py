@@ -90,8 +90,8 @@ def export_specimen(params, spec, state, eq, out_dir):
     return meta
 
 
-#: where run.snapshot_final_ke_factor puts its snapshot, inside the run folder
-EARLY_STOP = "early_stop"
+#: where run.snapshot_final_ke_factor F puts its snapshot, inside the run folder
+EARLY_STOP = "early_stop_f{:g}"
 
 
 def main():
@@ -105,8 +105,8 @@ def main():
     print(f"[specimen] effects {spec.applied}; time saving {spec.time_saving}", flush=True)
     state, ckpt = resume_or_build(params, out_dir, lambda: build(params, spec), "specimen")
 
-    def snapshot(eq):
-        export_specimen(params, spec, state, eq, os.path.join(out_dir, EARLY_STOP))
+    def snapshot(factor, eq):
+        export_specimen(params, spec, state, eq, os.path.join(out_dir, EARLY_STOP.format(factor)))
     try:
         eq = settle(params, state, ckpt, label="specimen", snapshot=snapshot)
     except NotSettled as exc:

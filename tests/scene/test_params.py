@@ -165,3 +165,12 @@ def test_same_seed_same_cloud_and_scaling_is_printed():
     sp, num = p["specimen"], p["numerics"]
     assert f"GSD truncated below {sp['truncate_below_mm']:g} mm" in line
     assert f"density scaling x {num['density_scaling']:g}" in line and f"box side {sp['box_side']:g} m" in line
+
+
+def test_snapshot_factors_must_be_distinct_numbers_above_one():
+    """run.snapshot_final_ke_factor: null, a number > 1 or a list of distinct numbers > 1."""
+    ok = P.resolve("specimen", "sample1", "smoke", sets=["run.snapshot_final_ke_factor=[10, 3]"])
+    assert ok["run"]["snapshot_final_ke_factor"] == [10, 3]
+    for bad in ("[10, 10]", "[1]", "0.5", "[]", "x", "[3, true]"):
+        with pytest.raises(P.ParamsError, match="run.snapshot_final_ke_factor"):
+            P.resolve("specimen", "sample1", "smoke", sets=[f"run.snapshot_final_ke_factor={bad}"])

@@ -202,7 +202,7 @@ def test_skeleton_kinetic_energy_counts_only_grains_with_two_contacts(probe):
 
 def test_final_rattler_ke_factor_stops_where_the_snapshot_of_the_same_trajectory_was_taken(tmp_path):
     """numerics.final_rattler_ke_factor F ends the final stage on the looser criterion; a run with
-    run.snapshot_final_ke_factor F exports that moment to early_stop/ and goes on. On one machine
+    run.snapshot_final_ke_factor [F, ...] exports that moment to early_stop_fF/ and goes on. On one machine
     both follow the same trajectory, so the device must stop at the snapshot's step, with the same
     packing, and the snapshot run must end no earlier."""
     import numpy as np
@@ -211,11 +211,11 @@ def test_final_rattler_ke_factor_stops_where_the_snapshot_of_the_same_trajectory
     need_yade()
     common = ["specimen", "--sample", "sample2", "--profile", "smoke", "--seed", "5"]
     full, short = tmp_path / "full", tmp_path / "short"
-    res = launch(*common, "--out", str(full), "--set", "run.snapshot_final_ke_factor=10")
+    res = launch(*common, "--out", str(full), "--set", "run.snapshot_final_ke_factor=[10, 3]")
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
     res = launch(*common, "--out", str(short), "--set", "numerics.final_rattler_ke_factor=10")
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
-    early = yaml.safe_load((full / "early_stop" / "meta.yaml").read_text())
+    early = yaml.safe_load((full / "early_stop_f10" / "meta.yaml").read_text())
     end = yaml.safe_load((full / "meta.yaml").read_text())
     dev = yaml.safe_load((short / "meta.yaml").read_text())
     assert "grains with >= 2 contacts" in early["equilibrium"]["criterion"]
@@ -223,8 +223,10 @@ def test_final_rattler_ke_factor_stops_where_the_snapshot_of_the_same_trajectory
     assert early["steps"] <= end["steps"]
     assert early["time_saving"]["unloaded_to_real_density"] is True, "the snapshot is at the real density"
     assert dev["steps"] == early["steps"], (dev["steps"], early["steps"])
-    assert np.array_equal(np.loadtxt(short / "spheres.txt"), np.loadtxt(full / "early_stop" / "spheres.txt"))
-    assert not (short / "early_stop").exists()
+    assert np.array_equal(np.loadtxt(short / "spheres.txt"), np.loadtxt(full / "early_stop_f10" / "spheres.txt"))
+    assert not list(short.glob("early_stop*"))
+    three = yaml.safe_load((full / "early_stop_f3" / "meta.yaml").read_text())
+    assert early["steps"] <= three["steps"] <= end["steps"], "the tighter factor is met no earlier"
     # the study that validates the factor reads such pairs; a folder not exported yet is pending
     import json
     import subprocess
@@ -236,6 +238,6 @@ def test_final_rattler_ke_factor_stops_where_the_snapshot_of_the_same_trajectory
     assert res.returncode == 0, res.stdout + res.stderr
     summary = json.loads((tmp_path / "study" / "summary.json").read_text())
     assert summary["pending"] == [str(tmp_path / "later")]
-    pair = summary["runs"][str(full)]["paired"]
+    pair = summary["runs"][str(full)]["snapshots"]["10"]["paired"]
     assert pair["steps_saved"] == end["steps"] - early["steps"]
     assert abs(pair["porosity"]) <= 0.01 and abs(pair["coordination_number"]) <= 0.5

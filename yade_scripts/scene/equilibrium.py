@@ -136,11 +136,11 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
 
     ``d_min`` (m) is the smallest grain diameter; ``state`` is the dict carried by checkpoints
     (wall time used, consecutive count, any caller keys, e.g. wall names) and is updated in place.
-    ``snapshot`` = (F, callback): the first time a looser criterion holds (the all-grain ratio
-    below F x its maximum, the skeleton's below the maximum itself, the same unbalanced force and
-    consecutive checks), ``callback(equilibrium dict)`` is called once (``state["snapshot_done"]``)
-    and the run goes on: the validation of numerics.final_rattler_ke_factor compares that
-    snapshot with the end of the same trajectory. Stepping, progress lines and checkpoints:
+    ``snapshot`` = (factors, callback): for each F in ``factors``, the first time a looser
+    criterion holds (the all-grain ratio below F x its maximum, the skeleton's below the maximum
+    itself, the same unbalanced force and consecutive checks), ``callback(F, equilibrium dict)``
+    is called once (``state["snapshots"]``) and the run goes on: the validation of
+    numerics.final_rattler_ke_factor compares those snapshots with the end of the same trajectory. Stepping, progress lines and checkpoints:
     scene/runner.py. Raises NotSettled on the hard limits.
     """
     eq = params["equilibrium"]
@@ -170,16 +170,8 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
         if eq.get("skeleton_kinetic_energy_ratio_max") is not None and ok:
             ok = skeleton_kinetic_energy() / e_ref < eq["skeleton_kinetic_energy_ratio_max"]
         state["consecutive"] = state["consecutive"] + 1 if ok else 0
-        if snapshot is not None and not state.get("snapshot_done"):
-            loose = dict(eq, kinetic_energy_ratio_max=snapshot[0] * eq["kinetic_energy_ratio_max"],
-                         skeleton_kinetic_energy_ratio_max=eq["kinetic_energy_ratio_max"])
-            near = (math.isfinite(uf) and math.isfinite(ke) and uf < eq["unbalanced_force_max"]
-                    and ke < loose["kinetic_energy_ratio_max"]
-                    and skeleton_kinetic_energy() / e_ref < eq["kinetic_energy_ratio_max"])
-            state["snapshot_consecutive"] = state.get("snapshot_consecutive", 0) + 1 if near else 0
-            if state["snapshot_consecutive"] >= eq["consecutive_checks"]:
-                snapshot[1](_result(loose, uf, ke))
-                state["snapshot_done"] = True
+        if snapshot is not None:
+            _snapshots(snapshot, state, eq, uf, ke, e_ref)
         runner.update_wall_time()
         worse = max(uf / eq["unbalanced_force_max"] if math.isfinite(uf) else 1e9,
                     ke / eq["kinetic_energy_ratio_max"] if math.isfinite(ke) else 1e9)
@@ -198,6 +190,27 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
                              f"energy: " + "; ".join(kinetic_energy_holders()))
         runner.progress_if_due(progress)
         runner.checkpoint_if_due()
+
+
+def _snapshots(snapshot, state, eq, uf, ke, e_ref):
+    """The snapshot checks of ``run_to_equilibrium`` (its docstring), each factor counted apart."""
+    factors, callback = snapshot
+    record = state.setdefault("snapshots", {})
+    skeleton = None
+    for f in factors:
+        rec = record.setdefault(f"{f:g}", {"consecutive": 0, "done": False})
+        if rec["done"]:
+            continue
+        near = (math.isfinite(uf) and math.isfinite(ke) and uf < eq["unbalanced_force_max"]
+                and ke < f * eq["kinetic_energy_ratio_max"])
+        if near:
+            skeleton = skeleton_kinetic_energy() / e_ref if skeleton is None else skeleton
+            near = skeleton < eq["kinetic_energy_ratio_max"]
+        rec["consecutive"] = rec["consecutive"] + 1 if near else 0
+        if rec["consecutive"] >= eq["consecutive_checks"]:
+            callback(f, _result(dict(eq, kinetic_energy_ratio_max=f * eq["kinetic_energy_ratio_max"],
+                                     skeleton_kinetic_energy_ratio_max=eq["kinetic_energy_ratio_max"]), uf, ke))
+            rec["done"] = True
 
 
 def _result(eq, uf, ke):

@@ -91,7 +91,6 @@ RANGES = {
     "equilibrium.settled_speed": (0.0, None, "m/s", False),
     "run.progress_interval_s": (0.0, 10.0, "s", False),
     "run.checkpoint_interval_s": (0.0, None, "s", True),
-    "run.snapshot_final_ke_factor": (1.0, None, "-", False),
 }
 
 
@@ -458,6 +457,12 @@ def validate(params, where=None):
         raise ParamsError(f"{loc('specimen.truncate_below_mm')}: specimen.truncate_below_mm = {cut} "
                           f"removes the whole GSD (Dmax {max(g['sieve_mm'])} mm)")
     _check_geometry(params, loc)
+    snap = get(params, "run.snapshot_final_ke_factor")
+    factors = snap if isinstance(snap, list) else [snap] if snap is not None else []
+    if not all(isinstance(f, (int, float)) and not isinstance(f, bool) and math.isfinite(f) and f > 1.0
+               for f in factors) or len(set(factors)) != len(factors) or snap == []:
+        raise ParamsError(f"{loc('run.snapshot_final_ke_factor')}: run.snapshot_final_ke_factor must be null, "
+                          f"a number > 1 or a list of distinct numbers > 1, got {snap!r}")
     method = get(params, "preparation.method", "gravity")
     if method not in PREPARATION_METHODS:
         raise ParamsError(f"{loc('preparation.method')}: preparation.method must be one of "

@@ -254,9 +254,10 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
 
     The final stage ends on the criterion with the all-grain kinetic-energy ratio allowed
     numerics.final_rattler_ke_factor x its maximum (the skeleton's, grains with >= 2 contacts,
-    below the maximum itself; factor 1 = the plain criterion). ``snapshot`` = callback(eq): with
-    run.snapshot_final_ke_factor set, called once in the final stage when that looser criterion
-    first holds (``run_to_equilibrium``), for the paired validation of the factor.
+    below the maximum itself; factor 1 = the plain criterion). ``snapshot`` = callback(F, eq): with
+    run.snapshot_final_ke_factor set, called in the final stage when the looser criterion of F
+    first holds, once per factor of the list (``run_to_equilibrium``), for the paired validation
+    of the factor.
 
     ``state`` (checkpointed) carries the stage: deposit -> unload -> final -> done, so a resumed
     run continues where it was. Returns the final equilibrium dict; ``state`` gets
@@ -318,9 +319,10 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
         final_params = params if factor == 1.0 else dict(params, equilibrium=dict(
             eq, kinetic_energy_ratio_max=factor * eq["kinetic_energy_ratio_max"],
             skeleton_kinetic_energy_ratio_max=eq["kinetic_energy_ratio_max"]))
-        snap_f = params["run"].get("snapshot_final_ke_factor")
+        snap = params["run"].get("snapshot_final_ke_factor")
+        factors = snap if isinstance(snap, list) else [snap] if snap else []
         state["final_equilibrium"] = run_to_equilibrium(
             final_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} at real density",
-            snapshot=(snap_f, snapshot) if snap_f and snapshot else None)
+            snapshot=(factors, snapshot) if factors and snapshot else None)
         state["stage"] = "done"
     return state.get("final_equilibrium", state["deposit_equilibrium"])
