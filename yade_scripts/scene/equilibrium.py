@@ -140,8 +140,9 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
     criterion holds (the all-grain ratio below F x its maximum, the skeleton's below the maximum
     itself, the same unbalanced force and consecutive checks), ``callback(F, equilibrium dict)``
     is called once (``state["snapshots"]``) and the run goes on: the validation of
-    numerics.final_rattler_ke_factor compares those snapshots with the end of the same trajectory. Stepping, progress lines and checkpoints:
-    scene/runner.py. Raises NotSettled on the hard limits.
+    numerics.final_rattler_ke_factor compares those snapshots with the end of the same
+    trajectory. Stepping, progress lines and checkpoints: scene/runner.py. Raises NotSettled on
+    the hard limits.
     """
     eq = params["equilibrium"]
     state = state if state is not None else {}
