@@ -33,6 +33,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
+from density_scaling_study import stats  # noqa: E402
 from model_error_loop_study import scoria  # noqa: E402
 
 EARLY = "early_stop"
@@ -69,10 +70,14 @@ def values(a, meta_steps):
     return v
 
 
-def steps_of(folder):
+def meta_of(folder):
     import yaml
     with open(os.path.join(folder, "meta.yaml")) as fh:
-        return int(yaml.safe_load(fh)["steps"])
+        return yaml.safe_load(fh)
+
+
+def steps_of(folder):
+    return int(meta_of(folder)["steps"])
 
 
 def scaled_but_marked_unscaled(early):
@@ -80,31 +85,19 @@ def scaled_but_marked_unscaled(early):
     at the real density) says it was not unloaded: the code of the first validation queues
     (7dae5ce, 2026-12-17) wrote that flag wrong for snapshots, so scoria weighed their grains s x
     too heavy and the floor load came out s x too small; else None."""
-    import yaml
-    with open(os.path.join(early, "meta.yaml")) as fh:
-        meta = yaml.safe_load(fh)
+    meta = meta_of(early)
     s = float(meta["params"]["numerics"].get("density_scaling", 1.0))
     return s if s > 1.0 and not (meta.get("time_saving") or {}).get("unloaded_to_real_density") else None
 
 
 def factor_of(early, folder):
     """F of a snapshot: its criterion's kinetic-energy bound over the run's own."""
-    import yaml
-    with open(os.path.join(early, "meta.yaml")) as fh:
-        loose = yaml.safe_load(fh)["equilibrium"]["kinetic_energy_ratio_max"]
-    with open(os.path.join(folder, "meta.yaml")) as fh:
-        plain = yaml.safe_load(fh)["equilibrium"]["kinetic_energy_ratio_max"]
-    return round(loose / plain, 6)
+    loose = meta_of(early)["equilibrium"]["kinetic_energy_ratio_max"]
+    return round(loose / meta_of(folder)["equilibrium"]["kinetic_energy_ratio_max"], 6)
 
 
 def exported(folder):
     return os.path.isfile(os.path.join(folder, "meta.yaml")) and os.path.isfile(os.path.join(folder, "spheres.txt"))
-
-
-def mean_sd(xs):
-    n = len(xs)
-    m = sum(xs) / n
-    return m, (math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1)) if n > 1 else float("nan"))
 
 
 def curve_gap(a, b):
@@ -135,8 +128,8 @@ def group_comparison(acc, ref):
         xr = [r[q] for r in ref if r.get(q) is not None]
         if not xa or not xr:
             continue
-        ma, sa = mean_sd(xa)
-        mr, sr = mean_sd(xr)
+        ma, sa = stats(xa)
+        mr, sr = stats(xr)
         sa = sr if math.isnan(sa) else sa
         sr = sa if math.isnan(sr) else sr
         se2 = 2 * math.sqrt(sa ** 2 / len(xa) + sr ** 2 / len(xr)) if not math.isnan(sa) else float("nan")

@@ -166,13 +166,11 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
         uf = utils.unbalancedForce()
         ke = utils.kineticEnergy() / e_ref if e_ref > 0 else float("nan")
         last.update(uf=uf, ke=ke, note="")
-        ok = (math.isfinite(uf) and math.isfinite(ke) and uf < eq["unbalanced_force_max"]
-              and ke < eq["kinetic_energy_ratio_max"])
-        if eq.get("skeleton_kinetic_energy_ratio_max") is not None and ok:
-            ok = skeleton_kinetic_energy() / e_ref < eq["skeleton_kinetic_energy_ratio_max"]
+        skeleton = _once(lambda: skeleton_kinetic_energy() / e_ref)
+        ok = _criterion_holds(eq, uf, ke, skeleton)
         state["consecutive"] = state["consecutive"] + 1 if ok else 0
         if snapshot is not None:
-            _snapshots(snapshot, state, eq, uf, ke, e_ref)
+            _snapshots(snapshot, state, eq, uf, ke, skeleton)
         runner.update_wall_time()
         worse = max(uf / eq["unbalanced_force_max"] if math.isfinite(uf) else 1e9,
                     ke / eq["kinetic_energy_ratio_max"] if math.isfinite(ke) else 1e9)
@@ -193,24 +191,47 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
         runner.checkpoint_if_due()
 
 
-def _snapshots(snapshot, state, eq, uf, ke, e_ref):
+def loosened(eq, factor):
+    """``eq`` with the all-grain kinetic-energy bound ``factor`` x its own and the skeleton's
+    (grains with >= 2 contacts) at the plain bound: the criterion of
+    numerics.final_rattler_ke_factor and of the snapshots of run.snapshot_final_ke_factor."""
+    return dict(eq, kinetic_energy_ratio_max=factor * eq["kinetic_energy_ratio_max"],
+                skeleton_kinetic_energy_ratio_max=eq["kinetic_energy_ratio_max"])
+
+
+def _once(compute):
+    """``compute`` wrapped so that it runs at most once (the skeleton's energy loops over every grain)."""
+    memo = []
+
+    def value():
+        if not memo:
+            memo.append(compute())
+        return memo[0]
+    return value
+
+
+def _criterion_holds(eq, uf, ke, skeleton):
+    """Criterion ``eq`` at one check: unbalanced force ``uf``, kinetic-energy ratio ``ke`` and, if
+    ``eq`` bounds it, the skeleton's ratio ``skeleton()`` (asked for only when the rest holds)."""
+    ok = (math.isfinite(uf) and math.isfinite(ke) and uf < eq["unbalanced_force_max"]
+          and ke < eq["kinetic_energy_ratio_max"])
+    if ok and eq.get("skeleton_kinetic_energy_ratio_max") is not None:
+        ok = skeleton() < eq["skeleton_kinetic_energy_ratio_max"]
+    return ok
+
+
+def _snapshots(snapshot, state, eq, uf, ke, skeleton):
     """The snapshot checks of ``run_to_equilibrium`` (its docstring), each factor counted apart."""
     factors, callback = snapshot
     record = state.setdefault("snapshots", {})
-    skeleton = None
     for f in factors:
         rec = record.setdefault(f"{f:g}", {"consecutive": 0, "done": False})
         if rec["done"]:
             continue
-        near = (math.isfinite(uf) and math.isfinite(ke) and uf < eq["unbalanced_force_max"]
-                and ke < f * eq["kinetic_energy_ratio_max"])
-        if near:
-            skeleton = skeleton_kinetic_energy() / e_ref if skeleton is None else skeleton
-            near = skeleton < eq["kinetic_energy_ratio_max"]
-        rec["consecutive"] = rec["consecutive"] + 1 if near else 0
+        loose = loosened(eq, f)
+        rec["consecutive"] = rec["consecutive"] + 1 if _criterion_holds(loose, uf, ke, skeleton) else 0
         if rec["consecutive"] >= eq["consecutive_checks"]:
-            callback(f, _result(dict(eq, kinetic_energy_ratio_max=f * eq["kinetic_energy_ratio_max"],
-                                     skeleton_kinetic_energy_ratio_max=eq["kinetic_energy_ratio_max"]), uf, ke))
+            callback(f, _result(loose, uf, ke))
             rec["done"] = True
 
 

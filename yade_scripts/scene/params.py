@@ -423,6 +423,15 @@ def _check_finite(node, key, loc):
         raise ParamsError(f"{loc(key)}: {key} must be a finite number, got {node!r}")
 
 
+def snapshot_factors(value):
+    """The factors of run.snapshot_final_ke_factor as a list: null -> [], F -> [F], a list as is.
+
+    >>> snapshot_factors(None), snapshot_factors(10), snapshot_factors([10, 3])
+    ([], [10], [10, 3])
+    """
+    return value if isinstance(value, list) else [] if value is None else [value]
+
+
 def validate(params, where=None):
     """Check ranges, the GSD table and the effects; normalises ``params['effects']`` in place."""
     where = where or {}
@@ -458,7 +467,7 @@ def validate(params, where=None):
                           f"removes the whole GSD (Dmax {max(g['sieve_mm'])} mm)")
     _check_geometry(params, loc)
     snap = get(params, "run.snapshot_final_ke_factor")
-    factors = snap if isinstance(snap, list) else [snap] if snap is not None else []
+    factors = snapshot_factors(snap)
     if not all(isinstance(f, (int, float)) and not isinstance(f, bool) and math.isfinite(f) and f > 1.0
                for f in factors) or len(set(factors)) != len(factors) or snap == []:
         raise ParamsError(f"{loc('run.snapshot_final_ke_factor')}: run.snapshot_final_ke_factor must be null, "

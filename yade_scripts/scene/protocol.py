@@ -29,7 +29,8 @@ from yade import O, utils
 from yade.wrapper import Sphere
 
 from . import cloud_window, preparation
-from .equilibrium import _settled, run_to_equilibrium
+from .equilibrium import _settled, loosened, run_to_equilibrium
+from .params import snapshot_factors
 from .runner import StageRunner
 
 
@@ -315,12 +316,10 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
         _switch(params, state, label)
         state["final_stage"] = enter_final_stage(params)
         print(f"[{label}] final settling at the real density: {state['final_stage']}", flush=True)
-        eq, factor = params["equilibrium"], params["numerics"]["final_rattler_ke_factor"]
-        final_params = params if factor == 1.0 else dict(params, equilibrium=dict(
-            eq, kinetic_energy_ratio_max=factor * eq["kinetic_energy_ratio_max"],
-            skeleton_kinetic_energy_ratio_max=eq["kinetic_energy_ratio_max"]))
-        snap = params["run"].get("snapshot_final_ke_factor")
-        factors = snap if isinstance(snap, list) else [snap] if snap else []
+        factor = params["numerics"]["final_rattler_ke_factor"]
+        final_params = params if factor == 1.0 else dict(
+            params, equilibrium=loosened(params["equilibrium"], factor))
+        factors = snapshot_factors(params["run"].get("snapshot_final_ke_factor"))
         state["final_equilibrium"] = run_to_equilibrium(
             final_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} at real density",
             snapshot=(factors, snapshot) if factors and snapshot else None)
