@@ -157,7 +157,7 @@ paper_job() {
         esac
     done
     [ -f "$table" ] || { say "error: paper: --table $table: no such file"; exit 2; }
-    local r runs=() names=() base=${SCORIA_RUNS:-runs}      # $SCORIA_RUNS moves runs/ (scene/table.py)
+    local i r runs=() names=() base=${SCORIA_RUNS:-runs}      # $SCORIA_RUNS moves runs/ (scene/table.py)
     while read -r r; do names+=("$(basename "$r")"); runs+=("$base/${r#runs/}"); done < <(table_runs "$table")
     if [ -n "$status" ]; then
         # the last progress line of each row's log: stage, step, criterion and time left
@@ -170,9 +170,20 @@ paper_job() {
         done
         return
     fi
+    # the results folder holds what this job writes per row (meta.yaml, spheres.txt.gz, analysis/)
+    # and compare/, report/ (scoria guards those): anything else there is not ours to overwrite
+    local f
+    for i in "${!names[@]}"; do
+        [ -d "$results/${names[$i]}" ] || continue
+        for f in "$results/${names[$i]}"/* "$results/${names[$i]}"/.[!.]*; do
+            [ -e "$f" ] || continue
+            case "$(basename "$f")" in meta.yaml|spheres.txt.gz|analysis) ;;
+                *) say "error: paper: $f was not written by this job (the results folder of row ${names[$i]}): move it or choose --results"; exit 2 ;;
+            esac
+        done
+    done
     ensure_yade; ensure_venv
     launch batch "$table"
-    local i
     for i in "${!runs[@]}"; do
         [ -f "${runs[$i]}/spheres.txt" ] || { say "error: ${runs[$i]} not exported (see its log; rerun ./run_all.sh paper to resume)"; exit 1; }
     done

@@ -26,6 +26,15 @@ def test_bad_options_stop_the_paper_job_before_any_work(tmp_path):
     res = _paper(tmp_path, "--table", str(tmp_path / "none.table"))
     assert res.returncode == 2 and "none.table" in res.stderr
     assert not (tmp_path / "runs").exists()
+    # a results folder holding a file the job did not write is refused before any work
+    table = tmp_path / "specimens_x.table"
+    table.write_text("# script: specimen\ndescription sample profile\ns1 'sample1' 'smoke'\n")
+    (tmp_path / "results" / "s1").mkdir(parents=True)
+    (tmp_path / "results" / "s1" / "notes.txt").write_text("mine")
+    res = _paper(tmp_path, "--table", str(table), "--results", str(tmp_path / "results"))
+    assert res.returncode == 2 and "notes.txt" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert (tmp_path / "results" / "s1" / "notes.txt").read_text() == "mine"
+    assert not (tmp_path / "runs").exists()
 
 
 def test_the_paper_job_builds_analyses_and_reports_every_row_of_its_table(tmp_path):
