@@ -18,10 +18,20 @@ reference's, cmc porosity within 0.002; Gamma(alpha), the porosity and N_c depth
 rattler fraction and the floor load within the seed scatter. Steps saved are printed per run.
 Runs not exported yet are listed as pending, not guessed at.
 
+3. forks (``--forks``; ``launch.py specimen --fork RUN``): each fork's end against the plain end of
+   the run it was forked from (found among --device/--reference by folder name), i.e. the same
+   deposit and unloading with one final-stage setting changed; its final-stage steps over the
+   source's.
+
+A folder may also be an archived one (``--archive``): meta.yaml and analysis/analysis.json without
+the packing; its analysis is read as it is. Sessions may start on a new machine without runs/, so
+each session archives what it finished under results/ and the next one adds its own runs.
+
 Run (any Python with the project's venv built):
     python3 studies/final_stage_study.py --device runs/studies/final_ke_factor_quick/sample1_seed*
-        --reference runs/studies/final_ke_factor_quick/sample1_reference_seed* --out DIR [--points 1e6]
-Writes DIR/summary.json.
+        --reference runs/studies/final_ke_factor_quick/sample1_reference_seed* [--forks RUN ...]
+        --out DIR [--points 1e6] [--archive results/final_stage_quick]
+Writes DIR/summary.json (and with --archive, per folder meta.yaml and analysis/analysis.json).
 """
 import argparse
 import glob
@@ -51,8 +61,8 @@ def analyse(folder, points):
     if os.path.isfile(path):
         with open(path) as fh:
             a = json.load(fh)
-        if a.get("porosity_n_points") == int(float(points)):
-            return a
+        if a.get("porosity_n_points") == int(float(points)) or not has_packing(folder):
+            return a        # an archived folder is read as it was analysed (its points are in it)
     scoria("analyze", folder, "--cmc-edge-fit", "--points", str(points), "--no-psd",
            "--no-sensitivity", "--no-figures", "--quiet", "--out", out)
     with open(path) as fh:
@@ -96,8 +106,33 @@ def factor_of(early, folder):
     return round(loose / meta_of(folder)["equilibrium"]["kinetic_energy_ratio_max"], 6)
 
 
+def has_packing(folder):
+    return os.path.isfile(os.path.join(folder, "spheres.txt"))
+
+
 def exported(folder):
-    return os.path.isfile(os.path.join(folder, "meta.yaml")) and os.path.isfile(os.path.join(folder, "spheres.txt"))
+    """A run folder with its export, or an archived one (meta.yaml and its analysis)."""
+    return os.path.isfile(os.path.join(folder, "meta.yaml")) and (
+        has_packing(folder) or os.path.isfile(os.path.join(folder, "analysis", "analysis.json")))
+
+
+def archive(folder, dest):
+    """Copy ``folder``'s meta.yaml and analysis/analysis.json to ``dest`` (its own two files only)."""
+    import shutil
+    os.makedirs(os.path.join(dest, "analysis"), exist_ok=True)
+    for rel in ("meta.yaml", os.path.join("analysis", "analysis.json")):
+        src, dst = os.path.join(folder, rel), os.path.join(dest, rel)
+        if os.path.abspath(src) != os.path.abspath(dst):
+            shutil.copyfile(src, dst + ".part")
+            os.replace(dst + ".part", dst)
+
+
+def final_stage_steps(folder):
+    """Steps of the final stage (meta.yaml time_saving.final_stage_started_at_step, code of
+    2026-12-17 or later), else None."""
+    meta = meta_of(folder)
+    start = (meta.get("time_saving") or {}).get("final_stage_started_at_step")
+    return None if start is None else int(meta["steps"]) - int(start)
 
 
 def curve_gap(a, b):
@@ -147,9 +182,14 @@ def main(argv=None):
     ap.add_argument("--device", nargs="+", required=True, help="run folders of the device protocol")
     ap.add_argument("--reference", nargs="*", default=[], help="run folders of the unscaled references")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--forks", nargs="*", default=[],
+                    help="run folders forked (launch.py specimen --fork) from --device/--reference runs")
     ap.add_argument("--points", default="1e6")
+    ap.add_argument("--archive", metavar="DIR",
+                    help="copy every analysed folder's meta.yaml and analysis.json to DIR/<run>/ "
+                         "(the committed record a later session adds to)")
     a = ap.parse_args(argv)
-    for folder in a.device + a.reference:
+    for folder in a.device + a.reference + a.forks:
         if os.path.exists(folder) and not os.path.isdir(folder):
             print(f"error: {folder}: not a run folder", file=sys.stderr)
             return 2
@@ -160,7 +200,7 @@ def main(argv=None):
     for role, folders in (("device", a.device), ("reference", a.reference)):
         for folder in folders:
             snaps = [x for x in sorted(glob.glob(os.path.join(folder, EARLY + "*"))) if exported(x)]
-            if not exported(folder) or not snaps:
+            if not exported(folder):
                 pending.append(folder)
                 continue
             end_v = values(analyse(folder, a.points), steps_of(folder))
@@ -172,7 +212,25 @@ def main(argv=None):
                     early_v["floor_load_fraction"] *= s
                 runs[folder]["snapshots"][f"{factor_of(early, folder):g}"] = {
                     "folder": early, "values": early_v, "paired": paired(end_v, early_v)}
-    summary = {"points": a.points, "tolerance": TOLERANCE, "pending": pending, "runs": runs}
+    forks = {}
+    by_name = {os.path.basename(os.path.normpath(f)): f for f in runs}
+    for folder in a.forks:
+        if not exported(folder):
+            pending.append(folder)
+            continue
+        meta = meta_of(folder)
+        source = by_name.get(os.path.basename(os.path.normpath((meta.get("forked_from") or {}).get("run", ""))))
+        if source is None:
+            print(f"error: {folder}: not a fork of any --device/--reference run given "
+                  f"(meta.yaml forked_from: {meta.get('forked_from')})", file=sys.stderr)
+            return 2
+        v = values(analyse(folder, a.points), steps_of(folder))
+        fs, fs_src = final_stage_steps(folder), final_stage_steps(source)
+        forks[folder] = {"source": source, "changes": meta["forked_from"]["changes"], "values": v,
+                         "paired": paired(runs[source]["end"], v),
+                         "final_stage_steps": fs, "source_final_stage_steps": fs_src,
+                         "final_stage_steps_ratio": fs / fs_src if fs and fs_src else None}
+    summary = {"points": a.points, "tolerance": TOLERANCE, "pending": pending, "runs": runs, "forks": forks}
     print(f"{len(runs)} runs analysed, {len(pending)} pending: {', '.join(os.path.basename(p) for p in pending) or '-'}")
     print(f"{'run, factor':36s} {'dN_c cmc':>9s} {'dN_c all':>9s} {'dn cmc':>8s} {'d rattl':>8s} {'d floor':>8s}"
           f" {'n prof':>7s} {'Nc prof':>7s} {'Gamma':>7s} {'steps kept':>10s}")
@@ -202,6 +260,27 @@ def main(argv=None):
             print(f"{q:26s} {c['accelerated_mean']:8.4f} +- {c['accelerated_sd']:<7.2g} {c['reference_mean']:8.4f} +- "
                   f"{c['reference_sd']:<7.2g} diff {c['difference']:+8.4f} (2 se {c['two_se']:.3g}: "
                   f"{'within' if c['within_scatter'] else 'NOT within'}){tol}")
+    if forks:
+        print("\nforks (fork minus the plain end of its source: same deposit and unloading)")
+        print(f"{'fork':30s} {'changed':34s} {'dN_c cmc':>9s} {'dN_c all':>9s} {'dn cmc':>8s} "
+              f"{'d rattl':>8s} {'d floor':>8s} {'final steps':>11s}")
+        for folder, f in forks.items():
+            p = f["paired"]
+            ch = ", ".join(f"{k.split('.')[-1]} {v[1]}" for k, v in f["changes"].items() if not k.startswith("run."))
+            ratio = f["final_stage_steps_ratio"]
+            print(f"{os.path.basename(folder):30s} {ch:34s} {p.get('coordination_number', float('nan')):9.4f}"
+                  f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
+                  f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
+                  f" {'-' if ratio is None else f'{ratio:.2f} x':>11s}")
+    if a.archive:
+        for folder, r in runs.items():
+            dest = os.path.join(a.archive, os.path.basename(os.path.normpath(folder)))
+            archive(folder, dest)
+            for snap in r["snapshots"].values():
+                archive(snap["folder"], os.path.join(dest, os.path.basename(os.path.normpath(snap["folder"]))))
+        for folder in forks:
+            archive(folder, os.path.join(a.archive, os.path.basename(os.path.normpath(folder))))
+        print(f"archived {len(runs) + len(forks)} runs (meta.yaml, analysis.json) in {a.archive}")
     os.makedirs(a.out, exist_ok=True)
     tmp = os.path.join(a.out, "summary.json.part")
     with open(tmp, "w") as fh:

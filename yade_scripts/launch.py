@@ -199,6 +199,13 @@ def _run_parser(command):
                          "same, only the order of the force sums (so the trajectory's rounding) differs; "
                          "2 threads ran a paper-size deposit 1.86 x faster on an idle 2-core machine and "
                          "0.78 x when another job shared the cores (docs/specimen.md)")
+    if command == "specimen":
+        ap.add_argument("--fork", metavar="RUN",
+                        help="start from the final-stage copy of the specimen run folder RUN "
+                             "(RUN/.stage_final/, kept by every checkpointed run): the params may "
+                             "differ from RUN's only in what acts from the final stage on "
+                             "(numerics.final_*, numerics.rattler_quench_every, equilibrium.*, run.*), "
+                             "so the two runs share the deposit and the unloading exactly")
     return ap
 
 
@@ -306,6 +313,15 @@ def _run_script(command, argv):
     except P.ParamsError as exc:
         _fail(str(exc))
     _validate_extra(command, params, "params")
+    fork = getattr(a, "fork", None)
+    if fork:
+        from scene import checkpoint
+        if os.path.abspath(fork) == out:
+            _fail(f"--fork {fork}: the same folder as --out; a fork needs a folder of its own")
+        try:
+            changes = checkpoint.fork_changes(fork, params)
+        except checkpoint.ForkError as exc:
+            _fail(str(exc))
     if (os.path.sep in a.yade and not os.access(a.yade, os.X_OK)) or \
             (os.path.sep not in a.yade and not _which(a.yade)):
         _fail(f"--yade {a.yade}: not found on PATH (./run_all.sh setup installs Debian's yade)")
@@ -315,6 +331,10 @@ def _run_script(command, argv):
     except outdir.OutDirError as exc:
         _fail(str(exc))
     print(P.describe_scaling(params), file=sys.stderr, flush=True)
+    if fork and checkpoint.seed_fork(fork, params, out):
+        print(f"fork of {fork} at the start of its final stage; changed: "
+              + (", ".join(f"{k} {v[0]!r} -> {v[1]!r}" for k, v in changes.items()) or "nothing"),
+              file=sys.stderr, flush=True)
     fd, resolved = tempfile.mkstemp(prefix=f"{command}-params-", suffix=".yaml")
     os.close(fd)
     try:

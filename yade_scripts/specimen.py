@@ -71,11 +71,14 @@ def export_specimen(params, spec, state, eq, out_dir):
                                                          or state.get("stage") == "final")
                                and params["numerics"]["density_scaling"] > 1.0,
                                final_stage=state.get("final_stage"),
+                               final_stage_started_at_step=state.get("final_stage_started_at_step"),
                                unload_steps_per_halving=params["numerics"]["unload_steps"],
                                deposit_steps=state["deposit_steps"],
                                steps_after_deposit=int(O.iter) - state["deposit_steps"],
                                cloud_window=state.get("cloud_window"))
     meta["deposit_equilibrium"] = state["deposit_equilibrium"]
+    if "forked_from" in state:      # launch.py specimen --fork (scene/checkpoint.py)
+        meta["forked_from"] = state["forked_from"]
     meta["height_rule"] = (f"top = {sp['top_percentile']:g}th percentile of the highest z+r in "
                            f"Dmax x Dmax columns ({state['d_max']:.4g} m)")
     meta["walls"] = {"stiffness": "rigid-wall limit: kn_wall = 2 kn, ks_wall = 2 ks (within "

@@ -6,7 +6,14 @@ Running the same command again (same resolved params) O.loads the scene and cont
 params discard the checkpoint (it is this command's own file). The export removes the checkpoint
 once the new export is complete (scene/export.py); an interrupted run (Ctrl-C, kill) keeps the last
 one. DIR itself was checked before any work (scene/outdir.py: a new or empty folder or a run
-folder of the same command). Inside yade.
+folder of the same command). Inside yade, but for the fork's checks and seeding (pure Python).
+
+Forks (issue 14: paired tests of what acts only in the final stage). When a checkpointed run enters
+its final stage (scene/protocol.py) it keeps a copy of the checkpoint of that moment in
+DIR/.stage_final/ (kept after the export). ``launch.py specimen --fork DIR --out NEW --set
+numerics.final_dt_safety=0.6`` starts NEW from that copy: its params may differ from DIR's only in
+keys that act from the final stage on (FORK_KEYS; any other difference is refused before any work),
+so NEW and DIR share the deposit and the unloading exactly and differ only by the change.
 
 Example (inside yade)
 ---------------------
@@ -21,6 +28,92 @@ import time
 import yaml
 
 from . import params as P
+
+
+#: the checkpoint taken when the final stage begins, the start of forks (kept after the export)
+STAGE_FINAL = ".stage_final"
+#: what a fork may change (dotted keys; a trailing dot = the whole section): only what acts from the
+#: final stage on (its time step, damping, rattler quench and stopping rule, the run's bookkeeping)
+FORK_KEYS = ("numerics.final_dt_safety", "numerics.final_damping", "numerics.rattler_quench_every",
+             "numerics.final_rattler_ke_factor", "equilibrium.", "run.")
+
+
+class ForkError(P.ParamsError):
+    """A fork that cannot start; the message is one line naming the folder or the key."""
+
+
+def _forkable(key):
+    return any(key == k or (k.endswith(".") and key.startswith(k)) for k in FORK_KEYS)
+
+
+def fork_changes(source_run, params):
+    """{dotted key: (source value, fork value)} of a fork of ``source_run`` with ``params``.
+
+    ForkError (one line) when the source has no final-stage copy or a key outside FORK_KEYS differs.
+    Pure Python, writes nothing.
+
+    >>> import tempfile
+    >>> fork_changes(tempfile.mkdtemp(), {})                        # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    scene.checkpoint.ForkError: --fork ...: no final-stage copy (.stage_final/) ...
+    """
+    path = os.path.join(source_run, STAGE_FINAL, "params.yaml")
+    try:
+        with open(path) as fh:
+            old = yaml.safe_load(fh)
+    except (OSError, yaml.YAMLError):
+        old = None
+    if not isinstance(old, dict) or not os.path.isfile(os.path.join(source_run, STAGE_FINAL, "scene.yade.gz")):
+        raise ForkError(f"--fork {source_run}: no final-stage copy ({STAGE_FINAL}/) in that folder: "
+                        "only a run with run.checkpoint_interval_s > 0 that reached its final stage "
+                        "(code of 2026-12-17 or later) has one")
+    flat_old, flat_new = P._flatten(old), P._flatten(P.to_plain(params))
+    changes = {k: (flat_old.get(k), flat_new.get(k)) for k in sorted(set(flat_old) | set(flat_new))
+               if flat_old.get(k) != flat_new.get(k)}
+    for k, (a, b) in changes.items():
+        if not _forkable(k):
+            raise ForkError(f"--fork {source_run}: {k} differs from the source run's ({a!r} -> {b!r}); "
+                            f"a fork may change only what acts from the final stage on "
+                            f"({', '.join(FORK_KEYS)})")
+    return changes
+
+
+def seed_fork(source_run, params, out_dir):
+    """Make ``out_dir``/.checkpoint the source's final-stage copy with ``params`` (a fork), unless
+    ``out_dir`` already holds an export or a checkpoint of its own (then the run resumes or exits
+    as any other). Returns True when it seeded. Call ``fork_changes`` first."""
+    ckpt = os.path.join(out_dir, ".checkpoint")
+    if os.path.exists(os.path.join(out_dir, "meta.yaml")) or os.path.exists(ckpt):
+        return False
+    src = os.path.join(source_run, STAGE_FINAL)
+    part = ckpt + ".part"
+    shutil.rmtree(part, ignore_errors=True)
+    os.makedirs(part)
+    shutil.copyfile(os.path.join(src, "scene.yade.gz"), os.path.join(part, "scene.yade.gz"))
+    with open(os.path.join(src, "state.json")) as fh:
+        state = json.load(fh)
+    state["forked_from"] = {"run": os.path.abspath(source_run), "stage": "final",
+                            "changes": {k: [a, b] for k, (a, b) in fork_changes(source_run, params).items()}}
+    with open(os.path.join(part, "state.json"), "w") as fh:
+        json.dump(state, fh)
+    P.dump(params, os.path.join(part, "params.yaml"))
+    os.rename(part, ckpt)
+    return True
+
+
+def save_stage_entry(checkpoint_dir, state, params):
+    """Keep the scene and state at the start of the final stage in RUN/.stage_final/ (atomically;
+    the start of forks). No-op without checkpoints."""
+    if not checkpoint_dir:
+        return
+    final = os.path.join(os.path.dirname(checkpoint_dir), STAGE_FINAL)
+    part = final + ".part"
+    shutil.rmtree(part, ignore_errors=True)
+    save_checkpoint(part, state)
+    P.dump(params, os.path.join(part, "params.yaml"))
+    shutil.rmtree(final, ignore_errors=True)
+    os.rename(part, final)
 
 
 def exit_if_exported(params, out_dir, label):

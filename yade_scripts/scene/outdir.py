@@ -117,7 +117,7 @@ def check(out, command, option="--out"):
         kind = owner(path)
         if kind == command:
             return path
-        if kind is None and set(entries) <= {CHECKPOINT, STAGING}:
+        if kind is None and set(entries) <= {CHECKPOINT, STAGING, CHECKPOINT + ".part"}:
             return path     # only the names a run makes first: killed before it wrote a marker
         if kind is not None:
             raise OutDirError(f"{shown}: {path} is a {kind} run folder, not a {command} one; "

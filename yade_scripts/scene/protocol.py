@@ -29,6 +29,7 @@ from yade import O, utils
 from yade.wrapper import Sphere
 
 from . import cloud_window, preparation
+from .checkpoint import save_stage_entry
 from .equilibrium import _settled, loosened, run_to_equilibrium
 from .params import snapshot_factors
 from .runner import StageRunner
@@ -313,6 +314,9 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
     if state["stage"] == "unload":
         _unload(params, state, ckpt, label)
     if state["stage"] == "final":
+        if "final_stage" not in state:         # entered now (not resumed inside it): forks start here
+            state["final_stage_started_at_step"] = int(O.iter)
+            save_stage_entry(ckpt, state, params)
         _switch(params, state, label)
         state["final_stage"] = enter_final_stage(params)
         print(f"[{label}] final settling at the real density: {state['final_stage']}", flush=True)
