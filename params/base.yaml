@@ -87,9 +87,17 @@ preparation:                 # how the specimen is prepared (a model choice; doc
   #   "Rolling Resistance Linear Contact Model: Repose Angle" (PFC 7.0 manual) builds its column
   #   "at rest under gravity in a container" with fric 0.01, rfric 0.0 and an initial porosity
   #   0.3, before the heaps vary friction and rolling resistance (docs/specimen.md "Preparation").
+  # relax_in_box: the grains grown to their radii in a box closed by a lid at the height of
+  #   relax_porosity, without gravity and with fill_mu_f / fill_mu_r, calmed (velocities zeroed)
+  #   every 50 steps; then the lid goes, the contacts are remade with the study values and the
+  #   specimen settles under gravity (PFC's ball distribute with growth_stages 1, its radius
+  #   expansion with more; scene/preparation.py)
   method: gravity
-  fill_mu_f: 0.01            # sliding friction during the fill (fill_then_switch only; Itasca's 0.01)
-  fill_mu_r: 0.0             # rolling-resistance coefficient during the fill (with rolling resistance)
+  fill_mu_f: 0.01            # sliding friction during the fill or the relaxation (Itasca's 0.01)
+  fill_mu_r: 0.0             # rolling-resistance coefficient during it (with rolling resistance)
+  relax_porosity: 0.40       # relax_in_box: porosity of the closed box at full radii (0.3-0.7)
+  growth_stages: 10          # relax_in_box: radii grown from the shrunk start in this many equal steps
+  relax_overlap: 0.005       # relax_in_box: each stage until the deepest overlap < this x the smaller radius
 
 equilibrium:                 # all of: unbalancedForce < max AND Ek / sum(m g Dmin) < max, for N checks
   unbalanced_force_max: 0.01

@@ -212,6 +212,9 @@ def _run_parser(command):
 def _validate_extra(command, params, where):
     """Checks a command's script makes beyond the shared params schema (run before any yade starts,
     for single runs and for every table row): the repose test's geometry and lift speed."""
+    if command == "repose" and params["preparation"]["method"] == "relax_in_box":
+        _fail(f"{where}: preparation.method relax_in_box is a specimen preparation (a closed box); the "
+              "repose column is filled by gravity or fill_then_switch")
     if command == "repose":
         from scene import cylinder
         try:

@@ -19,7 +19,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 
 import numpy as np  # noqa: E402
 from scene import params as P  # noqa: E402
-from scene import cloud, gsd, script, surface  # noqa: E402
+from scene import cloud, gsd, preparation, script, surface  # noqa: E402
 from scene.spec import spec_from_params  # noqa: E402
 
 
@@ -34,19 +34,34 @@ def build(params, spec):
     solid = side * side * height * (1.0 - sp["expected_porosity"])
     diam = gsd.sample_diameters(sieve, passing, solid / sieve_m_scale ** 3, params["seed"]) * sieve_m_scale
     radii = diam / 2.0
-    centres, cloud_h = cloud.loose_cloud(radii, (0.0, 0.0), (side, side), 0.0,
+    relax = params["preparation"]["method"] == "relax_in_box"
+    # relax_in_box: placed at radii shrunk by f0 so that the cloud fills the closed box exactly,
+    # then grown back in it (scene/preparation.py)
+    f0 = preparation.shrink_factor(params) if relax else 1.0
+    centres, cloud_h = cloud.loose_cloud(radii * f0, (0.0, 0.0), (side, side), 0.0,
                                          sp["cloud_porosity"], params["seed"])
     O.reset()
     wall_mat = wall_material(spec, params, float(radii.min()))
     walls = add_walls_box((0.0, 0.0, 0.0), (side, side, 1.2 * cloud_h), wall_mat,
                           thickness=float(diam.max()))
     build_engines(spec, params)
-    add_grains(spec, params, centres, radii)
+    add_grains(spec, params, centres, radii * f0)
+    state = {"walls": {str(k): v for k, v in walls.items()}, "d_min": float(diam.min()),
+             "d_max": float(diam.max()), "box_top": 1.2 * cloud_h, "cloud_height": cloud_h}
+    if relax:
+        from yade import utils
+        t = float(diam.max())
+        state["lid"] = O.bodies.append(utils.box(center=(side / 2, side / 2, cloud_h + t / 2),
+                                                 extents=(side / 2 + t, side / 2 + t, t / 2), fixed=True,
+                                                 material=wall_mat, wire=True))
+        state["relax"] = {"shrink_factor": f0, "box_height": cloud_h, "box_area": side * side, "stage": 0,
+                          "overlap_per_stage": []}
     dt = set_time_step(params)[0]
     print(f"[specimen] {len(radii)} spheres, D {diam.min() * 1e3:.3g}-{diam.max() * 1e3:.3g} mm, "
-          f"cloud height {cloud_h:.3g} m in a {side:.3g} m box, dt {dt:.3g} s", flush=True)
-    return {"walls": {str(k): v for k, v in walls.items()}, "d_min": float(diam.min()),
-            "d_max": float(diam.max()), "box_top": 1.2 * cloud_h, "cloud_height": cloud_h}
+          f"cloud height {cloud_h:.3g} m in a {side:.3g} m box"
+          + (f" closed by a lid (radii x {f0:.4g} until grown in it)" if relax else "")
+          + f", dt {dt:.3g} s", flush=True)
+    return state
 
 
 def export_specimen(params, spec, state, eq, out_dir):

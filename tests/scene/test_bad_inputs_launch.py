@@ -238,9 +238,13 @@ def test_checkpoint_of_another_command_is_refused(env):
     ("seed=3.5", ["--set seed=3.5", "seed", "whole number"]),
     ("equilibrium.max_steps=2.5", ["equilibrium.max_steps", "whole number"]),
     ("mu_r=8", ["rolling_resistance", "mu_r", "out of range"]),
-    ("preparation.method=ball_distribute", ["preparation.method", "gravity, fill_then_switch"]),
+    ("preparation.method=ball_distribute", ["preparation.method", "gravity, fill_then_switch, relax_in_box"]),
     ("preparation.fill_mu_f=-0.1", ["preparation.fill_mu_f", "out of range"]),
     ("preparation.fill_mu_r=2", ["preparation.fill_mu_r", "out of range"]),
+    ("preparation.relax_porosity=0.2", ["preparation.relax_porosity", "out of range"]),
+    ("preparation.growth_stages=0", ["preparation.growth_stages", "out of range"]),
+    ("preparation.growth_stages=2.5", ["preparation.growth_stages", "whole number"]),
+    ("preparation.relax_overlap=0", ["preparation.relax_overlap", "out of range"]),
 ])
 def test_non_finite_and_non_whole_numbers_are_refused(env, setting, words):
     tree, run = env
@@ -678,3 +682,16 @@ def test_scripts_check_the_run_folder_themselves():
     shared = open(os.path.join(ROOT, "yade_scripts", "scene", "script.py")).read()
     start = shared[shared.index("def start("):shared.index("def common_meta(")]
     assert start.index("P.validate(") < start.index("outdir.check(") < start.index("sys.exit(2)")
+
+
+def test_relax_in_box_needs_a_relax_porosity_below_the_cloud_porosity(env):
+    tree, run = env
+    check_refused(tree, run, SPECIMEN + ["--out", "run", "--set", "preparation.method=relax_in_box",
+                                         "--set", "preparation.relax_porosity=0.68"],
+                  "preparation.relax_porosity", "specimen.cloud_porosity")
+
+
+def test_relax_in_box_is_refused_for_the_repose_test(env):
+    tree, run = env
+    check_refused(tree, run, ["repose", "--profile", "smoke", "--out", "run", "--set",
+                              "preparation.method=relax_in_box"], "relax_in_box", "specimen preparation")

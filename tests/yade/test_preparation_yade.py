@@ -138,3 +138,41 @@ def test_fill_then_switch_repose_column_switches_before_the_lift(tmp_path):
     meta = yaml.safe_load((out / "meta.yaml").read_text())
     assert "switched to the study values mu_f 0.7, mu_r 0.6" in meta["preparation"]["switch"]
     assert meta["repose"]["switch_equilibrium"]["met"] is True and meta["repose"]["at_rest"] is True
+
+
+def test_relax_in_box_grows_the_grains_in_the_closed_box_then_settles_under_gravity(tmp_path):
+    """relax_in_box: the grains start shrunk, grow back to exactly the sampled sizes, every growth
+    stage ends below the overlap tolerance, the lid never sinks below the asked porosity's height,
+    the study contact law holds after it, and the specimen then settles to the usual criterion with
+    no overlap deeper than gravity makes (margins: the smoke runs of docs/specimen.md)."""
+    import numpy as np
+    from scene import gsd, packing
+    from scene import params as P
+    need_yade()
+    out = tmp_path / "relaxed"
+    sets = ["specimen.box_side=0.05", "specimen.target_height=0.05", "preparation.method=relax_in_box",
+            "preparation.growth_stages=4"]
+    res = launch("specimen", "--sample", "sample1", "--profile", "smoke", "--out", str(out),
+                 *[x for s in sets for x in ("--set", s)])
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    meta = yaml.safe_load((out / "meta.yaml").read_text())
+    prep = meta["preparation"]
+    assert prep["method"] == "relax_in_box" and prep["growth_stages"] == 4
+    rec = prep["relax"]
+    assert rec["done"] and rec["stage"] == 4 and len(rec["overlap_per_stage"]) == 4
+    assert max(rec["overlap_per_stage"]) < prep["relax_overlap"]
+    assert rec["box_porosity"] >= prep["relax_porosity"] - 1e-9, "the lid only rises"
+    assert "contacts remade with the study values mu_f 0.7, mu_r 0.6" in prep["switch"]
+    assert meta["equilibrium"]["met"] is True
+    # the sizes are the sampled ones, to rounding (grown back by the inverse of the shrink)
+    params = P.resolve("specimen", "sample1", "smoke", sets=sets)
+    sp = params["specimen"]
+    sieve, passing = P.target_gsd(params)
+    solid = sp["box_side"] ** 2 * sp["target_height"] * (1.0 - sp["expected_porosity"])
+    want = np.sort(gsd.sample_diameters(sieve, passing, solid / sp["size_scale"] ** 3, params["seed"])
+                   * sp["size_scale"] / 2.0)
+    got = np.sort(np.loadtxt(out / "spheres.txt")[:, 3])
+    assert got.shape == want.shape and np.allclose(got, want, rtol=1e-6, atol=0.0)
+    run = packing.read_run(str(out))
+    overlaps = packing.relative_overlaps(run)
+    assert overlaps.size and overlaps.max() < 0.05

@@ -82,6 +82,9 @@ RANGES = {
     "specimen.top_percentile": (0.0, 100.0, "%", True),
     "preparation.fill_mu_f": (0.0, 10.0, "-", True),
     "preparation.fill_mu_r": (0.0, 1.5, "-", True),
+    "preparation.relax_porosity": (0.3, 0.7, "-", True),
+    "preparation.growth_stages": (1, 1000, "-", True),
+    "preparation.relax_overlap": (0.0, 0.5, "-", False),
     "equilibrium.unbalanced_force_max": (0.0, None, "-", False),
     "equilibrium.kinetic_energy_ratio_max": (0.0, None, "-", False),
     "equilibrium.consecutive_checks": (1, None, "-", True),
@@ -476,6 +479,12 @@ def validate(params, where=None):
     if method not in PREPARATION_METHODS:
         raise ParamsError(f"{loc('preparation.method')}: preparation.method must be one of "
                           f"{', '.join(PREPARATION_METHODS)}, got {method!r}")
+    if method == "relax_in_box" and not (get(params, "preparation.relax_porosity")
+                                         < get(params, "specimen.cloud_porosity")):
+        raise ParamsError(f"{loc('preparation.relax_porosity')}: relax_in_box grows the grains from a "
+                          f"cloud at specimen.cloud_porosity ({get(params, 'specimen.cloud_porosity')}), "
+                          f"so preparation.relax_porosity must be smaller, got "
+                          f"{get(params, 'preparation.relax_porosity')}")
     import effects as eff_mod
     try:
         params["effects"] = eff_mod.validate(params.get("effects") or {})

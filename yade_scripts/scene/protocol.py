@@ -29,7 +29,7 @@ from yade import O, utils
 from yade.wrapper import Sphere
 
 from . import cloud_window, preparation
-from .checkpoint import save_stage_entry
+from .checkpoint import save_checkpoint, save_stage_entry
 from .equilibrium import _settled, loosened, run_to_equilibrium
 from .params import snapshot_factors
 from .runner import StageRunner
@@ -269,6 +269,8 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
     state.setdefault("stage", "deposit")
     if state["stage"] in ("deposit", "unload"):
         install_twist_quench(params)
+    if state["stage"] == "deposit" and "relax" in state:      # preparation relax_in_box
+        preparation.relax_in_box(params, state, lambda: ckpt and save_checkpoint(ckpt, state), label)
     if state["stage"] == "deposit":
         fill = preparation.begin_fill(params)        # idempotent: a resumed fill re-applies it
         if fill:

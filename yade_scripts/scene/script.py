@@ -83,6 +83,9 @@ def preparation_meta(params, state):
     """
     prep = params["preparation"]
     out = {"method": prep["method"], "switch": state.get("preparation_switch")}
-    if prep["method"] == "fill_then_switch":
+    if prep["method"] in ("fill_then_switch", "relax_in_box"):
         out.update(fill_mu_f=prep["fill_mu_f"], fill_mu_r=prep["fill_mu_r"])
+    if prep["method"] == "relax_in_box":
+        out.update(relax_porosity=prep["relax_porosity"], growth_stages=prep["growth_stages"],
+                   relax_overlap=prep["relax_overlap"], relax=state.get("relax"))
     return out
