@@ -177,6 +177,48 @@ def group_comparison(acc, ref):
     return out
 
 
+def paired_group(diffs, ref_means, null=None):
+    """Mean +- sd over seeds of paired differences (``diffs``: list of {quantity: value}); per
+    quantity also ``within_tolerance`` (stated tolerances, against the mean of ``ref_means``) and,
+    given the null group's differences (forks that changed nothing: the noise floor of a paired
+    comparison), ``beyond_null`` = |mean - null mean| > 2 se of that difference."""
+    out = {}
+    for q in SCALARS + ("steps_fraction_kept", "final_stage_steps_ratio"):
+        x = [d[q] for d in diffs if d.get(q) is not None]
+        if not x:
+            continue
+        m, sd = stats(x)
+        row = {"mean": m, "sd": sd, "n": len(x)}
+        if q in TOLERANCE and ref_means.get(q):
+            row["within_tolerance"] = within_tolerance(q, m, ref_means[q])
+        xn = [d[q] for d in (null or []) if d.get(q) is not None]
+        if len(xn) >= 2 and len(x) >= 2 and q in SCALARS:     # a scatter needs two seeds each
+            mn, sn = stats(xn)
+            var = (0.0 if math.isnan(sd) else sd ** 2 / len(x)) + (0.0 if math.isnan(sn) else sn ** 2 / len(xn))
+            row["beyond_null"] = abs(m - mn) > 2.0 * math.sqrt(var) if var > 0 else abs(m - mn) > 0
+        out[q] = row
+    return out
+
+
+def lever_of(changes):
+    """A fork's lever as text: its changed keys except run.* (bookkeeping); 'none' for a null fork."""
+    return ", ".join(f"{k}={v[1]}" for k, v in sorted(changes.items()) if not k.startswith("run.")) or "none"
+
+
+def print_groups(title, groups):
+    print(f"\n{title}")
+    for name, g in groups.items():
+        cells = []
+        for q in ("coordination_number", "coordination_number_all", "porosity", "rattler_fraction",
+                  "floor_load_fraction", "steps_fraction_kept", "final_stage_steps_ratio"):
+            if q in g:
+                flag = "" if g[q].get("within_tolerance", True) else " (tolerance NOT met)"
+                flag += " (beyond null)" if g[q].get("beyond_null") else ""
+                cells.append(f"{q} {g[q]['mean']:+.4f} +- {g[q]['sd']:.2g}{flag}")
+        n = max((v["n"] for v in g.values()), default=0)
+        print(f"  {name} ({n} seeds): " + "; ".join(cells))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--device", nargs="+", required=True, help="run folders of the device protocol")
@@ -272,6 +314,25 @@ def main(argv=None):
                   f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
                   f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
                   f" {'-' if ratio is None else f'{ratio:.2f} x':>11s}")
+    ref_means = {q: stats([r["end"][q] for r in runs.values() if r["end"].get(q) is not None])[0]
+                 for q in TOLERANCE if any(r["end"].get(q) is not None for r in runs.values())}
+    by_factor = {}
+    for r in runs.values():
+        for f, snap in r["snapshots"].items():
+            by_factor.setdefault(f, []).append(snap["paired"])
+    summary["paired_by_factor"] = {f: paired_group(d, ref_means) for f, d in sorted(by_factor.items(), key=lambda x: float(x[0]))}
+    if by_factor:
+        print_groups("snapshots, per factor (snapshot minus the plain end of the same trajectory)",
+                     {f"F {f}": g for f, g in summary["paired_by_factor"].items()})
+    by_lever = {}
+    for f in forks.values():
+        d = dict(f["paired"], final_stage_steps_ratio=f["final_stage_steps_ratio"])
+        by_lever.setdefault(lever_of(f["changes"]), []).append(d)
+    null = by_lever.get("none")
+    summary["paired_by_lever"] = {k: paired_group(d, ref_means, null) for k, d in sorted(by_lever.items())}
+    if by_lever:
+        print_groups("forks, per lever (fork minus its source's plain end; 'none' = null forks, the noise floor)",
+                     summary["paired_by_lever"])
     if a.archive:
         for folder, r in runs.items():
             dest = os.path.join(a.archive, os.path.basename(os.path.normpath(folder)))

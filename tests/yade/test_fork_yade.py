@@ -67,7 +67,10 @@ def test_fork_shares_the_deposit_and_applies_the_change(source, tmp_path):
     res = subprocess.run(study + ["--device", source, "--forks", out, "--out", str(tmp_path / "s1"),
                                   "--archive", str(arch)], capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stdout + res.stderr
-    first = json.loads((tmp_path / "s1" / "summary.json").read_text())["forks"][out]
+    summary = json.loads((tmp_path / "s1" / "summary.json").read_text())
+    first = summary["forks"][out]
+    lever = summary["paired_by_lever"]["numerics.final_damping=0.5"]
+    assert lever["final_stage_steps_ratio"]["n"] == 1 and "beyond_null" not in lever["porosity"]
     assert first["changes"] == {"numerics.final_damping": [0.7, 0.5]}
     assert first["final_stage_steps"] == fork["steps"] - ts_fork["final_stage_started_at_step"]
     assert first["final_stage_steps_ratio"] > 0
