@@ -176,3 +176,18 @@ def test_relax_in_box_grows_the_grains_in_the_closed_box_then_settles_under_grav
     run = packing.read_run(str(out))
     overlaps = packing.relative_overlaps(run)
     assert overlaps.size and overlaps.max() < 0.05
+
+
+def test_relax_in_box_that_cannot_relax_within_its_budget_fails_loudly_without_export(tmp_path):
+    """A growth stage still overlapping after equilibrium.max_steps / growth_stages steps is a run
+    that did not settle: exit 3, one error line naming the stage, nothing exported."""
+    need_yade()
+    out = tmp_path / "stuck"
+    sets = ["specimen.box_side=0.05", "specimen.target_height=0.05", "preparation.method=relax_in_box",
+            "preparation.growth_stages=1", "preparation.relax_overlap=1e-12", "equilibrium.max_steps=100"]
+    res = launch("specimen", "--sample", "sample1", "--profile", "smoke", "--out", str(out),
+                 *[x for s in sets for x in ("--set", s)])
+    assert res.returncode == 3, res.stdout[-2000:] + res.stderr[-2000:]
+    assert "error: relax_in_box: stage 1 of 1 still has an overlap" in res.stderr
+    assert "Traceback" not in res.stderr
+    assert not (out / "meta.yaml").exists()

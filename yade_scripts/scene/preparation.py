@@ -8,7 +8,7 @@ Methods (``preparation.method``):
   radii shrunk by f0 = ((1 - cloud_porosity) / (1 - relax_porosity))^(1/3), then grown back to
   their real radii in ``growth_stages`` equal steps without gravity, with the fill contact law
   (``fill_mu_f``, ``fill_mu_r``), local damping 0.7 and all velocities zeroed every 50 steps (PFC's
-  ``calm``), each step relaxed until the deepest overlap is below ``relax_overlap`` x the smaller
+  ``calm``), each stage relaxed until the deepest overlap is below ``relax_overlap`` x the smaller
   radius. Then the lid goes, every contact is made anew with the study contact law (the grown
   radii, stiffnesses and rolling caps as Ip2 makes them), gravity is switched on and the specimen
   settles under gravity (deposit, unloading, final stage as for gravity deposition). One stage is
@@ -57,11 +57,6 @@ def shrink_factor(params):
     n_r = float(params["preparation"]["relax_porosity"])
     n_c = float(params["specimen"]["cloud_porosity"])
     return ((1.0 - n_c) / (1.0 - n_r)) ** (1.0 / 3.0)
-
-
-def relax_box_height(params, solid_volume, area):
-    """relax_in_box: height (m) of the closed box, solid / (area (1 - relax_porosity))."""
-    return solid_volume / (area * (1.0 - float(params["preparation"]["relax_porosity"])))
 
 
 def study_contact_law(params):
@@ -183,6 +178,7 @@ def relax_in_box(params, state, save, label):
     from yade.wrapper import NewtonIntegrator
     from .builder import GRAVITY, set_time_step
     from .cloud_window import _resort
+    from .equilibrium import NotSettled
     prep = params["preparation"]
     rec = state["relax"]
     if rec.get("done"):
@@ -222,9 +218,10 @@ def relax_in_box(params, state, save, label):
                 lid.state.pos = lid.state.pos + Vector3(0.0, 0.0, LID_STEP * rec["box_height"])
                 rec["lid_raised"] = rec.get("lid_raised", 0.0) + LID_STEP * rec["box_height"]
                 rec["stalled"], rec["best"] = 0, worst
-            if int(O.iter) - rec["stage_start"] > per_stage_max:
-                raise RuntimeError(f"relax_in_box: stage {rec['stage'] + 1} of {n_stages} still has an "
-                                   f"overlap of {worst:.3g} x the smaller radius after {per_stage_max} steps")
+            if int(O.iter) - rec["stage_start"] > per_stage_max:     # exit 3, nothing exported
+                raise NotSettled(f"relax_in_box: stage {rec['stage'] + 1} of {n_stages} still has an "
+                                 f"overlap of {worst:.3g} x the smaller radius after {per_stage_max} steps "
+                                 f"(equilibrium.max_steps / growth_stages)")
             if interval > 0 and time.time() - t_save > interval:
                 save()
                 t_save = time.time()
