@@ -334,7 +334,7 @@ def _run_script(command, argv):
     except outdir.OutDirError as exc:
         _fail(str(exc))
     print(P.describe_scaling(params), file=sys.stderr, flush=True)
-    if fork and checkpoint.seed_fork(fork, params, out):
+    if fork and checkpoint.seed_fork(fork, params, out, changes):
         print(f"fork of {fork} at the start of its final stage; changed: "
               + (", ".join(f"{k} {v[0]!r} -> {v[1]!r}" for k, v in changes.items()) or "nothing"),
               file=sys.stderr, flush=True)

@@ -79,10 +79,10 @@ def fork_changes(source_run, params):
     return changes
 
 
-def seed_fork(source_run, params, out_dir):
+def seed_fork(source_run, params, out_dir, changes):
     """Make ``out_dir``/.checkpoint the source's final-stage copy with ``params`` (a fork), unless
     ``out_dir`` already holds an export or a checkpoint of its own (then the run resumes or exits
-    as any other). Returns True when it seeded. Call ``fork_changes`` first."""
+    as any other). ``changes``: what ``fork_changes`` returned. Returns True when it seeded."""
     ckpt = os.path.join(out_dir, ".checkpoint")
     if os.path.exists(os.path.join(out_dir, "meta.yaml")) or os.path.exists(ckpt):
         return False
@@ -94,7 +94,7 @@ def seed_fork(source_run, params, out_dir):
     with open(os.path.join(src, "state.json")) as fh:
         state = json.load(fh)
     state["forked_from"] = {"run": os.path.abspath(source_run), "stage": "final",
-                            "changes": {k: [a, b] for k, (a, b) in fork_changes(source_run, params).items()}}
+                            "changes": {k: [a, b] for k, (a, b) in changes.items()}}
     with open(os.path.join(part, "state.json"), "w") as fh:
         json.dump(state, fh)
     P.dump(params, os.path.join(part, "params.yaml"))
