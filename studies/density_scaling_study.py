@@ -72,19 +72,22 @@ def stats(values):
     return mean, sd
 
 
-def compare(rows_dev, rows_ref):
+SPECIMEN_QUANTITIES = ("domain_porosity", "core_porosity", "coordination_number", "mean_contact_fn",
+                       "floor_load_over_weight", "side_walls_load_over_weight", "max_rel_overlap",
+                       "wall_time_s", "particle_steps_per_s")
+
+
+def compare(rows_dev, rows_ref, quantities=SPECIMEN_QUANTITIES):
     """{quantity: means, sds, n, difference, 2 se of the difference, within_scatter} for every
-    quantity that all rows have (porosities, coordination number, mean contact normal force,
-    wall loads / weight, overlap, cost).
+    quantity of ``quantities`` that all rows have (default: porosities, coordination number,
+    mean contact normal force, wall loads / weight, overlap, cost).
 
     Each group's own number of seeds is used; a group with a single seed has no sd of its own,
     and then the other group's sd stands in for it (``sd_borrowed``: a stated assumption that the
     seed scatter is the same with and without the device)."""
     out = {}
     nd, nr = len(rows_dev), len(rows_ref)
-    for q in ("domain_porosity", "core_porosity", "coordination_number", "mean_contact_fn",
-              "floor_load_over_weight", "side_walls_load_over_weight", "max_rel_overlap",
-              "wall_time_s", "particle_steps_per_s"):
+    for q in quantities:
         if not all(q in r for r in rows_dev + rows_ref):
             continue                  # rows measured before the quantity existed
         md, sd_d = stats([r[q] for r in rows_dev])

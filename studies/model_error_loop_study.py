@@ -77,24 +77,29 @@ def scoria(*args, check=True):
     return res.stdout
 
 
-def simulate(job, profile, sample="sample1"):
-    """One specimen via launch.py, then ``scoria analyze``; returns (out_dir, error text or '').
-    A run that already has analysis/analysis.json is reused (resume after a kill)."""
+def simulate(job, profile, sample="sample1", command="specimen"):
+    """One run via ``launch.py COMMAND`` (specimen or repose), then ``scoria analyze`` (or ``scoria
+    repose``); returns (out_dir, error text or ''). A run that already has its analysis JSON is
+    reused (resume after a kill)."""
     out, args = job
-    if os.path.isfile(os.path.join(out, "analysis", "analysis.json")):
+    analysis = os.path.join(out, "repose" if command == "repose" else "analysis", "analysis.json")
+    if os.path.isfile(analysis):
         return out, ""
     log = out + ".log"
     code = 0
     if not os.path.isfile(os.path.join(out, "meta.yaml")):     # meta.yaml = a complete export
         with open(log, "w") as fh:
             code = subprocess.call(["/usr/bin/python3", os.path.join(ROOT, "yade_scripts", "launch.py"),
-                                    "specimen", "--sample", sample, "--profile", profile, "--out", out,
+                                    command, "--sample", sample, "--profile", profile, "--out", out,
                                     *[a for x in PROFILE_SETS.get(profile, []) for a in ("--set", x)],
                                     *args], stdout=fh, stderr=subprocess.STDOUT)
     if code == 0:
         try:
-            scoria("analyze", out, *ANALYZE.get(profile, []), "--no-psd", "--no-sensitivity",
-                   "--no-figures", "--quiet")
+            if command == "repose":
+                scoria("repose", out, "--out", os.path.dirname(analysis))
+            else:
+                scoria("analyze", out, *ANALYZE.get(profile, []), "--no-psd", "--no-sensitivity",
+                       "--no-figures", "--quiet")
         except RuntimeError as exc:
             return out, str(exc)
     return out, "" if code == 0 else f"launch.py exit {code}: " + open(log).read()[-1500:]
@@ -103,12 +108,12 @@ def simulate(job, profile, sample="sample1"):
 JOBS = int(os.environ.get("SCORIA_LOOP_JOBS", "2"))    # simulations at a time (1 on a shared machine)
 
 
-def pool(jobs, profile, progress=None):
+def pool(jobs, profile, progress=None, command="specimen"):
     """Run the jobs JOBS at a time (default 2 = both cores); raise with the logs of failed ones."""
     t0 = time.time()
     done = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=JOBS) as ex:
-        for k, res in enumerate(ex.map(lambda j: simulate(j, profile), jobs), 1):
+        for k, res in enumerate(ex.map(lambda j: simulate(j, profile, command=command), jobs), 1):
             done.append(res)
             if progress:
                 el = time.time() - t0

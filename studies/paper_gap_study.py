@@ -61,6 +61,24 @@ NC_DEFINITIONS = ("coordination_number", "coordination_number_no_rattlers",
                   "coordination_number_with_walls", "coordination_number_all")
 
 
+#: The cross-test diagnosis (``--joint``): the specimen's n and N_c and the heap's angle of repose
+#: (the paper's 31 deg, sample 1) in one chi^2, each candidate run in both tests. The GSD cut is
+#: left out (the smoke specimen and heap cut at different sizes, so "the baseline's cut" is two
+#: values), cohesion too (it raises n and the angle: both the wrong way, chi2/dof >= 11 above).
+JOINT = [
+    "preparation.fill_mu_f=0.1,0.3" + FILL,         # the fill friction (the specimen-only fix: 0.153)
+    "rolling_resistance.mu_r=0.1,0.3",              # a weaker rolling resistance
+    "rolling_resistance.radius=pfc_effective",      # PFC's rolling radius
+    "material.alpha_kr=0.5,8",                      # the rolling stiffness kr = alpha_kr ks R1 R2 (2)
+    "numerics.damping=0.05,0.5",                    # the local damping (fill, lift and run-out)
+    "twisting_resistance", "wall_friction",         # library effects (the heap's floor and vessel)
+]
+#: Judged on the specimen only: relax_in_box prepares a closed box, which the heap's column is not.
+SPECIMEN_ONLY = ["preparation.method=relax_in_box"]
+JOINT_ONLY = ONLY + ",angle_of_repose_deg"
+JOINT_PLAN_SEEDS = "1,2"
+
+
 def _cands(names):
     return [a for c in names for a in ("--candidate", c)]
 
@@ -85,9 +103,109 @@ def measurement_variants(out):
     return paths
 
 
+def _fix_sets(top):
+    sets = [f"{k}={v}" for k, v in top["context"].items()]
+    sets.append(f"{top['key']}={top['level'] if top['kind'] == 'categorical' else format(top['strength'], '.3g')}")
+    return sets
+
+
+def _summary_of(diag):
+    return {n: {"verdict": d["verdict"], "message": d["message"],
+                "baseline_chi2_per_dof": d["baseline"]["chi2_per_dof"],
+                "ranking": [(c["candidate"], round(c["chi2_per_dof"], 3), c["p_value"],
+                             c.get("level") or round(c["strength"], 4), c.get("carried_by"))
+                            for c in d["candidates"]]}
+            for n, d in diag.items()}
+
+
+def joint(a, out, results, base):
+    """The cross-test diagnosis: specimens on ``a.profile``, heaps on ``a.repose_profile``."""
+    runs = os.path.join(out, "runs_joint")
+    os.makedirs(runs, exist_ok=True)
+    heaps = pool([(os.path.join(runs, f"baseline-repose-sample1-seed{s}"), ["--seed", str(s)]) for s in SEEDS],
+                 a.repose_profile, progress=True, command="repose")
+    text, diag = {}, {}
+    scoria("diagnose", PAPER, "--only", JOINT_ONLY, "--baseline", *base, *heaps, "--plan",
+           os.path.join(out, "plan_joint"), "--plan-name", "paper_gap_joint", "--seeds", JOINT_PLAN_SEEDS,
+           *_cands(JOINT))
+    scoria("diagnose", PAPER, "--only", ONLY, "--baseline", *base, "--plan", os.path.join(out, "plan_relax"),
+           "--plan-name", "paper_gap_relax", "--seeds", JOINT_PLAN_SEEDS, *_cands(SPECIMEN_ONLY))
+    spec = pool(table_jobs(os.path.join(out, "plan_joint", "paper_gap_joint_specimen.table"), runs),
+                a.profile, progress=True)
+    rep = pool(table_jobs(os.path.join(out, "plan_joint", "paper_gap_joint_repose.table"), runs),
+               a.repose_profile, progress=True, command="repose")
+    relax = pool(table_jobs(os.path.join(out, "plan_relax", "paper_gap_relax_specimen.table"), runs),
+                 a.profile, progress=True)
+    meas = measurement_variants(out)
+    for name, path in meas.items():
+        dj = os.path.join(out, f"diagnosis_joint_{name}.json")
+        text[f"diagnose_joint_{name}"] = scoria(
+            "diagnose", path, "--only", f"porosity,{name},angle_of_repose_deg", "--baseline", *base, *heaps,
+            "--runs", *spec, *rep, "--out", dj, *_cands(JOINT))
+        with open(dj) as fh:
+            diag[f"joint_{name}"] = json.load(fh)
+        dj = os.path.join(out, f"diagnosis_specimen_{name}.json")
+        text[f"diagnose_specimen_{name}"] = scoria(
+            "diagnose", path, "--only", f"porosity,{name}", "--baseline", *base, "--runs", *spec, *relax,
+            "--out", dj, *_cands(JOINT + SPECIMEN_ONLY))
+        with open(dj) as fh:
+            diag[f"specimen_{name}"] = json.load(fh)
+    # the loop's rule: a fix on a confident match; the first N_c reading whose joint diagnosis is a
+    # match gives it. Without a match anywhere, the best joint candidate of the all-spheres reading
+    # is applied anyway, marked so, to show what the rest of the misfit is
+    matched = [n for n in NC_DEFINITIONS if diag[f"joint_{n}"]["verdict"] == "match"]
+    fix_from = matched[0] if matched else NC_DEFINITIONS[-1]
+    sets = _fix_sets(diag[f"joint_{fix_from}"]["candidates"][0])
+    setargs = [x for v in sets for x in ("--set", v)]
+    tag = "+".join(sets)
+    fixed = pool([(os.path.join(runs, f"fixed-{tag}-seed{s}"), ["--seed", str(s)] + setargs) for s in SEEDS],
+                 a.profile, progress=True)
+    fixed_heaps = pool([(os.path.join(runs, f"fixed-repose-{tag}-seed{s}"), ["--seed", str(s)] + setargs)
+                        for s in SEEDS], a.repose_profile, progress=True, command="repose")
+    hist = os.path.join(out, "history_joint.jsonl")
+    if os.path.exists(hist):
+        os.remove(hist)
+    only = f"porosity,{fix_from},angle_of_repose_deg"
+    for name, dirs in (("compare_joint_baseline", base + heaps), ("compare_joint_fixed", fixed + fixed_heaps)):
+        text[name] = scoria("compare", meas[fix_from], "--only", only, *dirs, "--out",
+                            os.path.join(out, name), "--history", hist)
+    text["history_joint"] = scoria("history", hist, "--figure", os.path.join(out, "history_joint.png"))
+    summary = {"profile": a.profile, "repose_profile": a.repose_profile, "seeds": list(SEEDS),
+               "plan_seeds": JOINT_PLAN_SEEDS, "only": JOINT_ONLY, "candidates": JOINT,
+               "specimen_only_candidates": SPECIMEN_ONLY, "fix": sets, "fix_from": fix_from,
+               "fix_verdict": diag[f"joint_{fix_from}"]["verdict"],
+               "n_simulations": {"specimens": len(base) + len(spec) + len(relax) + len(fixed),
+                                 "heaps": len(heaps) + len(rep) + len(fixed_heaps)},
+               "verdicts": _summary_of(diag)}
+    with open(os.path.join(out, "summary_joint.json"), "w") as fh:
+        json.dump(summary, fh, indent=2)
+    os.makedirs(results, exist_ok=True)
+    files = ["summary_joint.json", "history_joint.jsonl", "history_joint.png",
+             *[f"diagnosis_{k}.json" for k in diag],
+             os.path.join("plan_joint", "paper_gap_joint_specimen.table"),
+             os.path.join("plan_joint", "paper_gap_joint_repose.table"),
+             os.path.join("plan_relax", "paper_gap_relax_specimen.table")]
+    for f in files:
+        shutil.copyfile(os.path.join(out, f), os.path.join(results, os.path.basename(f)))
+    for c in ("compare_joint_baseline", "compare_joint_fixed"):
+        os.makedirs(os.path.join(results, c), exist_ok=True)
+        for f in ("compare.json", "residuals.png"):
+            src = os.path.join(out, c, f)
+            if os.path.exists(src):
+                shutil.copyfile(src, os.path.join(results, c, f))
+    with open(os.path.join(results, "loop_output_joint.txt"), "w") as fh:
+        for k, v in text.items():
+            fh.write(f"## {k}\n{v}\n")
+    print("\n".join(f"## {k}\n{v}" for k, v in text.items()))
+    print(f"results in {results}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--profile", default="smoke")
+    ap.add_argument("--joint", action="store_true",
+                    help="the cross-test diagnosis (specimen n, N_c and the heap's angle; JOINT) instead")
+    ap.add_argument("--repose-profile", default="smoke", help="the heaps' profile with --joint")
     ap.add_argument("--out", default=None, help="work folder (default runs/paper_gap_<profile>)")
     ap.add_argument("--results", default=None, help="results copied here (default results/paper_gap/<profile>)")
     a = ap.parse_args(argv)
@@ -97,6 +215,9 @@ def main(argv=None):
     os.makedirs(runs, exist_ok=True)
     base = pool([(os.path.join(runs, f"baseline-sample1-seed{s}"), ["--seed", str(s)]) for s in SEEDS],
                 a.profile, progress=True)
+    if a.joint:
+        return joint(a, out, os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap",
+                                                                     f"{a.profile}_joint")), base)
     meas = measurement_variants(out)
     scoria("diagnose", PAPER, "--only", ONLY, "--baseline", *base, "--plan", os.path.join(out, "plan"),
            "--plan-name", "paper_gap", *_cands(CANDIDATES))
@@ -117,8 +238,7 @@ def main(argv=None):
     matched = [n for n in NC_DEFINITIONS if diag[n]["verdict"] == "match"]
     fix_from = matched[0] if matched else NC_DEFINITIONS[0]
     top = diag[fix_from]["candidates"][0]
-    sets = [f"{k}={v}" for k, v in top["context"].items()]
-    sets.append(f"{top['key']}={top['level'] if top['kind'] == 'categorical' else format(top['strength'], '.3g')}")
+    sets = _fix_sets(top)
     fixed = pool([(os.path.join(runs, f"fixed-{'+'.join(sets)}-seed{s}"),
                    ["--seed", str(s)] + [x for v in sets for x in ("--set", v)]) for s in SEEDS],
                  a.profile, progress=True)
@@ -130,12 +250,7 @@ def main(argv=None):
     text["history"] = scoria("history", hist, "--figure", os.path.join(out, "history.png"))
     summary = {"profile": a.profile, "seeds": list(SEEDS), "only": ONLY, "candidates": CANDIDATES,
                "fix": sets, "fix_from": fix_from, "fix_verdict": diag[fix_from]["verdict"], "n_simulations": len(base) + len(plan) + len(fixed),
-               "verdicts": {n: {"verdict": d["verdict"], "message": d["message"],
-                                "baseline_chi2_per_dof": d["baseline"]["chi2_per_dof"],
-                                "ranking": [(c["candidate"], round(c["chi2_per_dof"], 3), c["p_value"],
-                                             c.get("level") or round(c["strength"], 4))
-                                            for c in d["candidates"]]}
-                            for n, d in diag.items()}}
+               "verdicts": _summary_of(diag)}
     with open(os.path.join(out, "summary.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
     os.makedirs(results, exist_ok=True)

@@ -1,0 +1,170 @@
+#!/usr/bin/env python3
+"""Study: does the repose profiles' density scaling change the heap?
+
+Every repose profile scales the grain density (x 3000 smoke/quick/tall, x 1000 paper) for the
+whole test: grain mass and weight x s, which for the dynamics is kn / s with the real mass, and a
+time step sqrt(s) x longer. Unlike the specimens, the heap is never unloaded to the real density.
+This study builds the same heaps (same seed = same initial cloud) with the profile's scaling and
+unscaled (s = 1; the same dt_safety, so dt is sqrt(s) x shorter), measures both with
+``scoria repose`` and applies the specimens' rule (studies/density_scaling_study.py): a quantity
+passes when |mean_scaled - mean_unscaled| <= 2 sqrt(sd_s^2 / n_s + sd_u^2 / n_u), the 95 % scatter
+of a difference of means over seeds. It also prints the paired differences (same cloud), which
+the unpaired rule does not use.
+
+Tolerance stated before measuring (issue 18): the angle of repose (cone fit and height-diameter),
+the heap height and base diameter within that scatter, and the mean paired angle difference
+within 2 deg.
+
+Run (one yade at a time per -j; finished runs are reused, so a study grows over sessions):
+    /usr/bin/python3 studies/repose_scaling_study.py [--profile smoke] [--seeds 1 2 3]
+        [--scalings 3000 1] [--out runs/studies/repose_scaling_smoke] [--archive DIR]
+Results: OUT/summary.json and the printed table (docs/repose.md "Density scaling").
+"""
+import argparse
+import concurrent.futures
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+
+from density_scaling_study import compare, stats  # noqa: E402
+
+LAUNCH = os.path.join(ROOT, "yade_scripts", "launch.py")
+YADE_PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+# the unscaled heap takes sqrt(s) x more steps: limits every group shares (so the groups differ
+# by the scaling only), checkpoints so that a killed unscaled heap resumes
+COMMON = ["equilibrium.max_steps=20000000", "equilibrium.max_simulated_time=20",
+          "run.checkpoint_interval_s=120"]
+QUANTITIES = ("angle_cone_fit_deg", "angle_height_diameter_deg", "heap_height_m",
+              "heap_base_diameter_m", "lost_mass_fraction", "steps", "wall_time_s")
+PAIRED_ANGLE_TOLERANCE_DEG = 2.0
+
+
+def heap(out, sample, profile, seed, scaling, sets):
+    """Run (or reuse) one heap and measure it: (run folder, row dict or {'error': ...})."""
+    run = os.path.join(out, f"s{scaling:g}_seed{seed}")
+    if not os.path.isfile(os.path.join(run, "meta.yaml")):
+        cmd = [YADE_PY, LAUNCH, "repose", "--sample", sample, "--profile", profile, "--seed",
+               str(seed), "--out", run]
+        for s in [f"numerics.density_scaling={scaling:g}"] + COMMON + list(sets):
+            cmd += ["--set", s]
+        with open(run + ".log", "a") as log:
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
+        if rc != 0:
+            return run, {"error": f"launch.py exit {rc}, see {run}.log"}
+    return run, measure(run, seed, scaling)
+
+
+def measure(run, seed, scaling):
+    """The heap's row: angles (deg), height and base diameter (m), lost mass, cost."""
+    ana = os.path.join(run, "repose")
+    if not os.path.isfile(os.path.join(ana, "analysis.json")):
+        py = os.path.join(ROOT, ".venv", "bin", "python")
+        env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "analysis"))
+        p = subprocess.run([py if os.path.exists(py) else sys.executable, "-m", "scoria", "repose",
+                            run, "--out", ana], capture_output=True, text=True, env=env)
+        if p.returncode != 0:
+            return {"error": f"scoria repose exit {p.returncode}: {p.stderr.strip()[-300:]}"}
+    with open(os.path.join(ana, "analysis.json")) as fh:
+        res = json.load(fh)
+    import yaml
+    with open(os.path.join(run, "meta.yaml")) as fh:
+        meta = yaml.safe_load(fh)
+    return {"seed": seed, "scaling": scaling, "run": run,
+            "angle_cone_fit_deg": res["angle_of_repose_deg"],
+            "angle_cone_fit_ci95": res["angle_of_repose_ci95"],
+            "angle_height_diameter_deg": res["angle_of_repose_methods"]["height_diameter"],
+            "heap_height_m": res["heap_height"], "heap_base_diameter_m": res["heap_base_diameter"],
+            "n_grains": res["n_grains"],
+            "lost_mass_fraction": meta["repose"]["lost_grains"]["mass_fraction"],
+            "steps": meta["steps"], "simulated_time_s": meta["simulated_time"],
+            "wall_time_s": meta["wall_time"]}
+
+
+def paired(rows_a, rows_b, q):
+    """Mean and 2 se of the per-seed difference a - b of quantity q (seeds in both groups)."""
+    b = {r["seed"]: r[q] for r in rows_b}
+    d = [r[q] - b[r["seed"]] for r in rows_a if r["seed"] in b]
+    if len(d) < 2:
+        return {"n": len(d), "mean": d[0] if d else float("nan"), "two_se": float("nan")}
+    m, sd = stats(d)
+    return {"n": len(d), "mean": m, "two_se": 2 * sd / math.sqrt(len(d))}
+
+
+def archive(rows, dest):
+    """Copy what the summary needs of each run (meta.yaml, repose/analysis.json, heap.png)."""
+    for r in rows:
+        to = os.path.join(dest, os.path.basename(r["run"]))
+        os.makedirs(os.path.join(to, "repose"), exist_ok=True)
+        shutil.copy2(os.path.join(r["run"], "meta.yaml"), to)
+        for f in ("analysis.json", "heap.png"):
+            src = os.path.join(r["run"], "repose", f)
+            if os.path.isfile(src):
+                shutil.copy2(src, os.path.join(to, "repose"))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--profile", default="smoke")
+    ap.add_argument("--sample", default="sample1")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--scalings", type=float, nargs=2, default=[3000.0, 1.0],
+                    metavar=("DEVICE", "REFERENCE"), help="the profile's scaling and the reference's")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                    help="extra override for every heap (e.g. mu_r=0.3)")
+    ap.add_argument("-j", type=int, default=1, help="heaps at a time (one per core)")
+    ap.add_argument("--out", default=None, help="default runs/studies/repose_scaling_PROFILE")
+    ap.add_argument("--archive", default=None,
+                    help="also copy each run's meta.yaml and repose/ analysis here (for results/)")
+    a = ap.parse_args(argv)
+    out = a.out or os.path.join(ROOT, "runs", "studies", f"repose_scaling_{a.profile}")
+    os.makedirs(out, exist_ok=True)
+    jobs = [(seed, s) for seed in a.seeds for s in a.scalings]
+    with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
+        done = list(pool.map(lambda j: heap(out, a.sample, a.profile, j[0], j[1], a.sets), jobs))
+    errors = [f"{run}: {r['error']}" for run, r in done if "error" in r]
+    for e in errors:
+        print(f"[study] {e}", flush=True)
+    dev = [r for (seed, s), (_, r) in zip(jobs, done) if s == a.scalings[0] and "error" not in r]
+    ref = [r for (seed, s), (_, r) in zip(jobs, done) if s == a.scalings[1] and "error" not in r]
+    summary = {"profile": a.profile, "sample": a.sample, "seeds": a.seeds, "scalings": a.scalings,
+               "common_overrides": COMMON + a.sets, "runs": {"device": dev, "reference": ref},
+               "errors": errors, "comparison": {}, "paired": {}}
+    if dev and ref:
+        summary["comparison"] = compare(dev, ref, QUANTITIES)
+        summary["paired"] = {q: paired(dev, ref, q) for q in QUANTITIES}
+        pa = summary["paired"]["angle_cone_fit_deg"]
+        summary["verdict"] = {
+            "within_scatter": {q: c["within_scatter"] for q, c in summary["comparison"].items()
+                               if q in QUANTITIES[:4]},
+            "paired_angle_within_2_deg": abs(pa["mean"]) <= PAIRED_ANGLE_TOLERANCE_DEG}
+        print(f"\n{a.profile} heaps, sample {a.sample}, {len(dev)} seeds at s = {a.scalings[0]:g} / "
+              f"{len(ref)} at s = {a.scalings[1]:g} (mean +- sd over seeds; rule: |diff| <= 2 se)")
+        print(f"{'quantity':28s} {'scaled':>18s} {'unscaled':>18s} {'diff':>9s} {'2 se':>8s}  ok"
+              f"   paired diff +- 2 se")
+        for q, c in summary["comparison"].items():
+            p = summary["paired"][q]
+            print(f"{q:28s} {c['device_mean']:10.4g} +- {c['device_sd']:<6.2g}"
+                  f"{c['reference_mean']:10.4g} +- {c['reference_sd']:<6.2g}{c['difference']:9.3g}"
+                  f" {c['two_se_of_difference']:8.3g}  {'yes' if c['within_scatter'] else 'NO '}"
+                  f"  {p['mean']:9.3g} +- {p['two_se']:.3g} (n {p['n']})")
+        print(f"verdict: {json.dumps(summary['verdict'])}")
+    tmp = os.path.join(out, "summary.json.tmp")
+    with open(tmp, "w") as fh:
+        json.dump(summary, fh, indent=2)
+    os.replace(tmp, os.path.join(out, "summary.json"))
+    if a.archive:
+        archive(dev + ref, a.archive)
+        shutil.copy2(os.path.join(out, "summary.json"), a.archive)
+    print(f"written {os.path.join(out, 'summary.json')}")
+    return 1 if errors else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
