@@ -68,9 +68,7 @@ def fork_changes(source_run, params):
         raise ForkError(f"--fork {source_run}: no final-stage copy ({STAGE_FINAL}/) in that folder: "
                         "only a run with run.checkpoint_interval_s > 0 that reached its final stage "
                         "(code of 2026-12-17 or later) has one")
-    flat_old, flat_new = P._flatten(old), P._flatten(P.to_plain(params))
-    changes = {k: (flat_old.get(k), flat_new.get(k)) for k in sorted(set(flat_old) | set(flat_new))
-               if flat_old.get(k) != flat_new.get(k)}
+    changes = P.changed_keys(old, P.to_plain(params))
     for k, (a, b) in changes.items():
         if not _forkable(k):
             raise ForkError(f"--fork {source_run}: {k} differs from the source run's ({a!r} -> {b!r}); "
@@ -140,8 +138,7 @@ def exit_if_exported(params, out_dir, label):
               "(change a param or remove the folder to run it again)", flush=True)
         sys.exit(0)
     if isinstance(old, dict):
-        flat_old, flat_new = P._flatten(old), P._flatten(new)    # the params' dotted keys
-        keys = sorted(k for k in set(flat_old) | set(flat_new) if flat_old.get(k) != flat_new.get(k))
+        keys = list(P.changed_keys(old, new))                  # the params' dotted keys
     else:
         keys = ["(unreadable meta.yaml)"]
     print(f"[{label}] {out_dir} was exported with other params (differs in: "

@@ -160,6 +160,17 @@ def _flatten(d, prefix=""):
     return out
 
 
+def changed_keys(old, new):
+    """{dotted key: (old value, new value)} where two params dicts differ (keys of either).
+
+    >>> changed_keys({"a": {"b": 1, "c": 2}}, {"a": {"b": 1, "c": 3}, "d": 0})
+    {'a.c': (2, 3), 'd': (None, 0)}
+    """
+    flat_old, flat_new = _flatten(old), _flatten(new)
+    return {k: (flat_old.get(k), flat_new.get(k)) for k in sorted(set(flat_old) | set(flat_new))
+            if flat_old.get(k) != flat_new.get(k)}
+
+
 def get(params, dotted, default=None):
     """Value at a dotted key of a nested params dict (``default`` if absent)."""
     cur = params
