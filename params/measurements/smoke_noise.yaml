@@ -20,3 +20,16 @@ observables:
      kind: synthetic, source: "seed-to-seed scatter of smoke specimens (~0.008)"}
   - {name: angle_of_repose_deg, test: repose, sample: sample1, value: 31.0, sigma: 1.0, units: deg,
      kind: synthetic, source: "reading + repeatability of a small cylinder-lift test (~1 deg)"}
+  # issue 15's laboratory observables: the one-run seed sd of smoke specimens of the paper's model
+  # (sample 1, seeds 1-4 with the plan runs pooled, docs/model_error_loop.md "Fingerprints")
+  - {name: porosity_lower_half, test: specimen, sample: sample1, value: 0.44, sigma: 0.011, units: "1",
+     kind: synthetic, source: "one-run seed sd of smoke specimens, paper's model (0.011)"}
+  - {name: rattler_fraction_all, test: specimen, sample: sample1, value: 0.2, sigma: 0.032, units: "1",
+     kind: synthetic, source: "one-run seed sd of smoke specimens, paper's model (0.032)"}
+  - {name: floor_load_fraction, test: specimen, sample: sample1, value: 0.95, sigma: 0.013, units: "1",
+     kind: synthetic, source: "one-run seed sd of smoke specimens, paper's model (0.013): a load cell under the floor"}
+  # heap dimensions: read off a photograph to about a quarter of a grain (19 mm Dmax, ~10 mm d50)
+  - {name: heap_height, test: repose, sample: sample1, value: 0.066, sigma: 0.003, units: m,
+     kind: synthetic, source: "reading a smoke heap's height to ~1/4 grain (3 mm)"}
+  - {name: heap_base_diameter, test: repose, sample: sample1, value: 0.15, sigma: 0.003, units: m,
+     kind: synthetic, source: "reading a smoke heap's base diameter to ~1/4 grain (3 mm)"}

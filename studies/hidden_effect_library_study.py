@@ -1,0 +1,147 @@
+#!/usr/bin/env python3
+"""Study: does the model-error loop name every effect of its library? (issue 15 item 5)
+
+    /usr/bin/python3 studies/hidden_effect_library_study.py [--profile smoke] [--repose-profile smoke]
+        [--cases cohesion twisting_resistance ...] [--out runs/hidden_library_smoke]
+
+The user's situation: the shipped model (the paper's: rolling resistance mu_r 0.6) is the
+baseline, and the data come from a world that has one more effect. For each case of
+:data:`CASES` (every library effect the baseline lacks, at the middle of its documented range,
+the baseline's own rolling resistance too weak, and two changes outside the library) the suite's
+own scripts make the data at seeds the model never uses (:data:`DATA_SEEDS`, a specimen and a
+heap per seed, plus the noise of ``params/measurements/smoke_noise.yaml``); then ``scoria
+diagnose`` ranks the default candidates (the library minus the baseline's effects, plus the
+baseline's mu_r) on every observable of :data:`OBSERVABLES` of both tests at once. On a ``match``
+the model is rerun with the fitted strength and compared again. One plan serves all cases: the
+baseline and its candidates do not depend on the data.
+
+Target (issue 15): ``match`` with the right effect in every library case, no ``match`` for the
+outside cases, the truth inside the stated 95 % interval, chi2/dof < 2 after the rerun. Prints
+one table row per case (also OUT/summary.json). Simulations run SCORIA_LOOP_JOBS at a time
+(default 2); finished runs are reused (resume). Runs under any Python 3; calls the scoria CLI.
+"""
+import argparse
+import json
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+from model_error_loop_study import ROOT, pool, scoria, table_jobs  # noqa: E402
+
+NOISE = os.path.join(ROOT, "params", "measurements", "smoke_noise.yaml")
+#: What a laboratory (specimen: bulk and lower-half porosity, N_c of all spheres by CT, rattlers,
+#: the floor's share of the weight; heap: angle, height, base diameter) gives.
+OBSERVABLES = ("porosity,porosity_lower_half,coordination_number_all,rattler_fraction_all,"
+               "floor_load_fraction,angle_of_repose_deg,heap_height,heap_base_diameter")
+MODEL_SEEDS, DATA_SEEDS, PLAN_SEEDS = (1, 2, 3, 4), (11, 12), "1,2"
+#: Default candidates of the shipped baseline plus its own rolling resistance's strength.
+CANDIDATES = ["clumps", "cohesion", "twisting_resistance", "wall_friction", "rolling_resistance.mu_r=0.3,0.9"]
+#: case -> (the --set that makes the data, candidate name that should match or None = outside).
+#: Library strengths: the middle of each parameter's documented range (effects_library.json).
+CASES = {
+    "cohesion": ("cohesion.strength=10000", "cohesion"),
+    "twisting_resistance": ("twisting_resistance.eta_twist=0.75", "twisting_resistance"),
+    "wall_friction": ("wall_friction.mu_w=0.5", "wall_friction"),
+    "clumps": ("clumps.sphericity=0.86", "clumps"),
+    "rolling_resistance_weaker": ("rolling_resistance.mu_r=0.3", "rolling_resistance"),
+    "outside_mu_f_halved": ("material.mu_f=0.35", None),
+    "outside_gsd_cut": ("specimen.truncate_below_mm=8", None),
+}
+
+
+def _cands(names):
+    return [a for c in names for a in ("--candidate", c)]
+
+
+def both_tests(name, sets, seeds, runs, profile, repose_profile):
+    """Specimens and heaps of one model (``sets``) at ``seeds``: (specimen dirs, heap dirs)."""
+    args = [x for s in sets for x in ("--set", s)]
+    spec = pool([(os.path.join(runs, f"{name}-specimen-s{s}"), ["--seed", str(s)] + args) for s in seeds],
+                profile, progress=True)
+    heap = pool([(os.path.join(runs, f"{name}-repose-s{s}"), ["--seed", str(s)] + args) for s in seeds],
+                repose_profile, progress=True, command="repose")
+    return spec, heap
+
+
+def run_case(case, out, base, plan_runs, profile, repose_profile):
+    """Data, diagnosis, rerun and compare of one case: its summary row."""
+    hidden, truth = CASES[case]
+    runs = os.path.join(out, "runs")
+    meas = run_data_only(case, out, profile, repose_profile)
+    dj = os.path.join(out, f"diagnosis_{case}.json")
+    scoria("diagnose", meas, "--baseline", *base, "--runs", *plan_runs, "--out", dj, *_cands(CANDIDATES))
+    with open(dj) as fh:
+        diag = json.load(fh)
+    top = diag["candidates"][0] if diag["candidates"] else None
+    true_value = float(hidden.split("=", 1)[1])
+    row = {"case": case, "hidden": hidden, "truth": truth, "verdict": diag["verdict"],
+           "baseline_chi2_per_dof": diag["baseline"]["chi2_per_dof"],
+           "top": top and top["candidate"], "fitted": top and top.get("strength"),
+           "interval_95": top and top.get("interval_95"), "carried_by": top and top.get("carried_by")}
+    named = diag["verdict"] == "match" and top and top["candidate"] == truth
+    row["right_effect_named"] = bool(named)
+    row["truth_inside_95"] = bool(named and row["interval_95"]
+                                  and row["interval_95"][0] <= true_value <= row["interval_95"][1])
+    row["ok"] = (not diag["verdict"] == "match") if truth is None else row["right_effect_named"]
+    if diag["verdict"] == "match" and top:
+        fit = f"{top['key']}={top['strength']:.4g}"
+        fixed = both_tests(f"fixed-{case}-{fit}", [fit], MODEL_SEEDS, runs, profile, repose_profile)
+        cj = os.path.join(out, f"compare_fixed_{case}")
+        scoria("compare", meas, *fixed[0], *fixed[1], "--out", cj)
+        with open(os.path.join(cj, "compare.json")) as fh:
+            row["fixed_chi2_per_dof"] = json.load(fh)["chi2_per_dof"]
+        if truth is not None:
+            row["ok"] = row["ok"] and row["truth_inside_95"] and row["fixed_chi2_per_dof"] < 2
+    return row
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--profile", default="smoke", help="the specimens' profile")
+    ap.add_argument("--repose-profile", default="smoke", help="the heaps' profile")
+    ap.add_argument("--cases", nargs="+", default=list(CASES), choices=list(CASES))
+    ap.add_argument("--out", default=None, help="work folder (default runs/hidden_library_<profile>)")
+    a = ap.parse_args(argv)
+    out = os.path.abspath(a.out or os.path.join(ROOT, "runs", f"hidden_library_{a.profile}"))
+    runs = os.path.join(out, "runs")
+    os.makedirs(runs, exist_ok=True)
+    base = both_tests("baseline", [], MODEL_SEEDS, runs, a.profile, a.repose_profile)
+    # the plan needs a measurements file naming every observable and test: the first case's data
+    first = run_data_only(a.cases[0], out, a.profile, a.repose_profile)
+    scoria("diagnose", first, "--baseline", *base[0], *base[1], "--plan", os.path.join(out, "plan"),
+           "--plan-name", "hidden_library", "--seeds", PLAN_SEEDS, *_cands(CANDIDATES))
+    plan_runs = []
+    for test, prof, cmd in (("specimen", a.profile, "specimen"), ("repose", a.repose_profile, "repose")):
+        table = os.path.join(out, "plan", f"hidden_library_{test}.table")
+        plan_runs += pool(table_jobs(table, runs), prof, progress=True, command=cmd)
+    rows = [run_case(c, out, base[0] + base[1], plan_runs, a.profile, a.repose_profile) for c in a.cases]
+    summary = {"profile": a.profile, "repose_profile": a.repose_profile, "observables": OBSERVABLES,
+               "candidates": CANDIDATES, "model_seeds": MODEL_SEEDS, "data_seeds": DATA_SEEDS,
+               "plan_seeds": PLAN_SEEDS, "rows": rows, "all_ok": all(r["ok"] for r in rows)}
+    with open(os.path.join(out, "summary.json.tmp"), "w") as fh:
+        json.dump(summary, fh, indent=2)
+    os.replace(os.path.join(out, "summary.json.tmp"), os.path.join(out, "summary.json"))
+    print("| case | hidden | baseline chi2/dof | verdict | top (fitted, 95 %) | carried by | rerun chi2/dof | ok |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        fit = "" if r["fitted"] is None else f"{r['fitted']:.3g} {r['interval_95']}"
+        print(f"| {r['case']} | {r['hidden']} | {r['baseline_chi2_per_dof']:.2f} | {r['verdict']} | "
+              f"{r['top']} {fit} | {r['carried_by']} | {r.get('fixed_chi2_per_dof', '-')} | "
+              f"{'yes' if r['ok'] else 'NO'} |")
+    return 0
+
+
+def run_data_only(case, out, profile, repose_profile):
+    """The measurements file of one case (its data runs made): what --plan reads its tests from."""
+    hidden, _ = CASES[case]
+    data = both_tests(f"data-{case}", [hidden], DATA_SEEDS, os.path.join(out, "runs"), profile, repose_profile)
+    meas = os.path.join(out, f"meas_{case}.yaml")
+    scoria("measurements", "from-runs", *data[0], *data[1], "--out", meas, "--observables", OBSERVABLES,
+           "--noise-from", NOISE, "--seed", "5")
+    return meas
+
+
+if __name__ == "__main__":
+    sys.exit(main())
