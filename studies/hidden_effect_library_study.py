@@ -115,7 +115,8 @@ def main(argv=None):
     plan_runs = []
     for test, prof, cmd in (("specimen", a.profile, "specimen"), ("repose", a.repose_profile, "repose")):
         table = os.path.join(out, "plan", f"hidden_library_{test}.table")
-        plan_runs += pool(table_jobs(table, runs), prof, progress=True, command=cmd)
+        # one folder per test: the two tables name their rows alike
+        plan_runs += pool(table_jobs(table, os.path.join(runs, test)), prof, progress=True, command=cmd)
     rows = [run_case(c, out, base[0] + base[1], plan_runs, a.profile, a.repose_profile) for c in a.cases]
     summary = {"profile": a.profile, "repose_profile": a.repose_profile, "observables": OBSERVABLES,
                "candidates": CANDIDATES, "model_seeds": MODEL_SEEDS, "data_seeds": DATA_SEEDS,

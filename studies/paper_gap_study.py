@@ -130,12 +130,13 @@ def joint(a, out, results, base):
            *_cands(JOINT))
     scoria("diagnose", PAPER, "--only", ONLY, "--baseline", *base, "--plan", os.path.join(out, "plan_relax"),
            "--plan-name", "paper_gap_relax", "--seeds", JOINT_PLAN_SEEDS, *_cands(SPECIMEN_ONLY))
-    spec = pool(table_jobs(os.path.join(out, "plan_joint", "paper_gap_joint_specimen.table"), runs),
-                a.profile, progress=True)
-    rep = pool(table_jobs(os.path.join(out, "plan_joint", "paper_gap_joint_repose.table"), runs),
-               a.repose_profile, progress=True, command="repose")
-    relax = pool(table_jobs(os.path.join(out, "plan_relax", "paper_gap_relax_specimen.table"), runs),
-                 a.profile, progress=True)
+    # one folder per test: the two tables name their rows alike
+    spec = pool(table_jobs(os.path.join(out, "plan_joint", "paper_gap_joint_specimen.table"),
+                           os.path.join(runs, "specimen")), a.profile, progress=True)
+    rep = pool(table_jobs(os.path.join(out, "plan_joint", "paper_gap_joint_repose.table"),
+                          os.path.join(runs, "repose")), a.repose_profile, progress=True, command="repose")
+    relax = pool(table_jobs(os.path.join(out, "plan_relax", "paper_gap_relax_specimen.table"),
+                            os.path.join(runs, "specimen")), a.profile, progress=True)
     meas = measurement_variants(out)
     for name, path in meas.items():
         dj = os.path.join(out, f"diagnosis_joint_{name}.json")
