@@ -37,7 +37,9 @@ OBSERVABLES = ("porosity,porosity_lower_half,coordination_number_all,rattler_fra
                "floor_load_fraction,angle_of_repose_deg,heap_height,heap_base_diameter")
 MODEL_SEEDS, DATA_SEEDS, PLAN_SEEDS = (1, 2, 3, 4), (11, 12), "1,2"
 #: Default candidates of the shipped baseline plus its own rolling resistance's strength.
-CANDIDATES = ["clumps", "cohesion", "twisting_resistance", "wall_friction", "rolling_resistance.mu_r=0.3,0.9"]
+#: Wall friction not at its plan level 0: a heap on a frictionless floor never comes to rest.
+CANDIDATES = ["clumps", "cohesion", "twisting_resistance", "wall_friction.mu_w=0.35,0.5",
+              "rolling_resistance.mu_r=0.3,0.9"]
 #: case -> (the --set that makes the data, candidate name that should match or None = outside).
 #: Library strengths: the middle of each parameter's documented range (effects_library.json).
 CASES = {

@@ -71,7 +71,11 @@ JOINT = [
     "rolling_resistance.radius=pfc_effective",      # PFC's rolling radius
     "material.alpha_kr=0.5,8",                      # the rolling stiffness kr = alpha_kr ks R1 R2 (2)
     "numerics.damping=0.05,0.5",                    # the local damping (fill, lift and run-out)
-    "twisting_resistance", "wall_friction",         # library effects (the heap's floor and vessel)
+    "twisting_resistance",                          # library effects at their plan strengths;
+    # wall friction (floor and vessel of the heap) not at the library's plan level 0: on a
+    # frictionless floor a heap never comes to rest (smoke: exit 3 at the time limit, the last
+    # grains sliding on the floor with one contact), so at 0.35 and 0.5
+    "wall_friction.mu_w=0.35,0.5",
 ]
 #: Judged on the specimen only: relax_in_box prepares a closed box, which the heap's column is not.
 SPECIMEN_ONLY = ["preparation.method=relax_in_box"]

@@ -60,7 +60,7 @@ def test_validate_repose_names_the_field(key, value, msg):
 
 def test_validate_repose_accepts_the_profiles():
     from scene import params as P
-    for profile in ("smoke", "quick", "paper"):
+    for profile in ("smoke", "quick", "tall", "paper"):
         p = P.resolve("repose", "sample1", profile)
         assert cylinder.validate_repose(p)["lift_speed"] > 0
 
