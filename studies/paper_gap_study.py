@@ -81,6 +81,10 @@ JOINT = [
 SPECIMEN_ONLY = ["preparation.method=relax_in_box"]
 JOINT_ONLY = ONLY + ",angle_of_repose_deg"
 JOINT_PLAN_SEEDS = "1,2"
+#: Round 2 of the joint loop: the model with round 1's fix is the baseline; what could lower the
+#: heap's angle without undoing the specimen's fit (measured in round 1's plan: the local
+#: damping moves the smoke heap's angle by -12 / +21 deg at 0.05 / 0.5, mu_r and PFC's radius less).
+ROUND2 = ["numerics.damping=0.05,0.1", "rolling_resistance.mu_r=0.3", "rolling_resistance.radius=pfc_effective"]
 
 
 def _cands(names):
@@ -174,13 +178,40 @@ def joint(a, out, results, base):
     for name, dirs in (("compare_joint_baseline", base + heaps), ("compare_joint_fixed", fixed + fixed_heaps)):
         text[name] = scoria("compare", meas[fix_from], "--only", only, *dirs, "--out",
                             os.path.join(out, name), "--history", hist)
+    # round 2: the fixed model is the baseline; every run carries round 1's fix
+    r2 = os.path.join(runs, "round2")
+    scoria("diagnose", meas[fix_from], "--only", only, "--baseline", *fixed, *fixed_heaps, "--plan",
+           os.path.join(out, "plan_joint2"), "--plan-name", "paper_gap_joint2", "--seeds", JOINT_PLAN_SEEDS,
+           *_cands(ROUND2))
+    spec2 = pool([(o, x + setargs) for o, x in table_jobs(
+        os.path.join(out, "plan_joint2", "paper_gap_joint2_specimen.table"), os.path.join(r2, "specimen"))],
+        a.profile, progress=True)
+    rep2 = pool([(o, x + setargs) for o, x in table_jobs(
+        os.path.join(out, "plan_joint2", "paper_gap_joint2_repose.table"), os.path.join(r2, "repose"))],
+        a.repose_profile, progress=True, command="repose")
+    dj = os.path.join(out, "diagnosis_joint2.json")
+    text["diagnose_joint2"] = scoria("diagnose", meas[fix_from], "--only", only, "--baseline", *fixed,
+                                     *fixed_heaps, "--runs", *spec2, *rep2, "--out", dj, *_cands(ROUND2))
+    with open(dj) as fh:
+        diag["joint2"] = json.load(fh)
+    sets2 = sets + _fix_sets(diag["joint2"]["candidates"][0])
+    args2 = [x for v in sets2 for x in ("--set", v)]
+    tag2 = "+".join(sets2)
+    fixed2 = pool([(os.path.join(r2, f"fixed-{tag2}-seed{s}"), ["--seed", str(s)] + args2) for s in SEEDS],
+                  a.profile, progress=True)
+    fixed2_heaps = pool([(os.path.join(r2, f"fixed-repose-{tag2}-seed{s}"), ["--seed", str(s)] + args2)
+                         for s in SEEDS], a.repose_profile, progress=True, command="repose")
+    text["compare_joint_fixed2"] = scoria("compare", meas[fix_from], "--only", only, *fixed2, *fixed2_heaps,
+                                          "--out", os.path.join(out, "compare_joint_fixed2"), "--history", hist)
     text["history_joint"] = scoria("history", hist, "--figure", os.path.join(out, "history_joint.png"))
     summary = {"profile": a.profile, "repose_profile": a.repose_profile, "seeds": list(SEEDS),
                "plan_seeds": JOINT_PLAN_SEEDS, "only": JOINT_ONLY, "candidates": JOINT,
                "specimen_only_candidates": SPECIMEN_ONLY, "fix": sets, "fix_from": fix_from,
-               "fix_verdict": diag[f"joint_{fix_from}"]["verdict"],
-               "n_simulations": {"specimens": len(base) + len(spec) + len(relax) + len(fixed),
-                                 "heaps": len(heaps) + len(rep) + len(fixed_heaps)},
+               "fix_verdict": diag[f"joint_{fix_from}"]["verdict"], "round2_candidates": ROUND2,
+               "fix2": sets2, "fix2_verdict": diag["joint2"]["verdict"],
+               "n_simulations": {"specimens": len(base) + len(spec) + len(relax) + len(fixed) + len(spec2)
+                                 + len(fixed2),
+                                 "heaps": len(heaps) + len(rep) + len(fixed_heaps) + len(rep2) + len(fixed2_heaps)},
                "verdicts": _summary_of(diag)}
     with open(os.path.join(out, "summary_joint.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
@@ -189,10 +220,12 @@ def joint(a, out, results, base):
              *[f"diagnosis_{k}.json" for k in diag],
              os.path.join("plan_joint", "paper_gap_joint_specimen.table"),
              os.path.join("plan_joint", "paper_gap_joint_repose.table"),
-             os.path.join("plan_relax", "paper_gap_relax_specimen.table")]
+             os.path.join("plan_relax", "paper_gap_relax_specimen.table"),
+             os.path.join("plan_joint2", "paper_gap_joint2_specimen.table"),
+             os.path.join("plan_joint2", "paper_gap_joint2_repose.table")]
     for f in files:
         shutil.copyfile(os.path.join(out, f), os.path.join(results, os.path.basename(f)))
-    for c in ("compare_joint_baseline", "compare_joint_fixed"):
+    for c in ("compare_joint_baseline", "compare_joint_fixed", "compare_joint_fixed2"):
         os.makedirs(os.path.join(results, c), exist_ok=True)
         for f in ("compare.json", "residuals.png"):
             src = os.path.join(out, c, f)
