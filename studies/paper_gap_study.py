@@ -84,7 +84,7 @@ JOINT_PLAN_SEEDS = "1,2"
 #: Round 2 of the joint loop: the model with round 1's fix is the baseline; what could lower the
 #: heap's angle without undoing the specimen's fit (measured in round 1's plan: the local
 #: damping moves the smoke heap's angle by -12 / +21 deg at 0.05 / 0.5, mu_r and PFC's radius less).
-ROUND2 = ["numerics.damping=0.05,0.1", "rolling_resistance.mu_r=0.3", "rolling_resistance.radius=pfc_effective"]
+ROUND2 = ["numerics.damping=0.05,0.1", "rolling_resistance.mu_r=0.3,0.45", "rolling_resistance.radius=pfc_effective"]
 
 
 def _cands(names):
