@@ -87,6 +87,7 @@ def simulate(job, profile, sample="sample1", command="specimen"):
         return out, ""
     log = out + ".log"
     code = 0
+    os.makedirs(os.path.dirname(out), exist_ok=True)
     if not os.path.isfile(os.path.join(out, "meta.yaml")):     # meta.yaml = a complete export
         with open(log, "w") as fh:
             code = subprocess.call(["/usr/bin/python3", os.path.join(ROOT, "yade_scripts", "launch.py"),
