@@ -116,6 +116,8 @@ def main(argv=None):
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--scalings", type=float, nargs=2, default=[3000.0, 1.0],
                     metavar=("DEVICE", "REFERENCE"), help="the profile's scaling and the reference's")
+    ap.add_argument("--reference-seeds", type=int, nargs="+", default=None,
+                    help="seeds of the unscaled heaps (default: --seeds; they take sqrt(s) x longer)")
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
                     help="extra override for every heap (e.g. mu_r=0.3)")
     ap.add_argument("-j", type=int, default=1, help="heaps at a time (one per core)")
@@ -125,7 +127,8 @@ def main(argv=None):
     a = ap.parse_args(argv)
     out = a.out or os.path.join(ROOT, "runs", "studies", f"repose_scaling_{a.profile}")
     os.makedirs(out, exist_ok=True)
-    jobs = [(seed, s) for seed in a.seeds for s in a.scalings]
+    ref_seeds = a.reference_seeds or a.seeds
+    jobs = [(seed, a.scalings[0]) for seed in a.seeds] + [(seed, a.scalings[1]) for seed in ref_seeds]
     with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
         done = list(pool.map(lambda j: heap(out, a.sample, a.profile, j[0], j[1], a.sets), jobs))
     errors = [f"{run}: {r['error']}" for run, r in done if "error" in r]
@@ -133,7 +136,8 @@ def main(argv=None):
         print(f"[study] {e}", flush=True)
     dev = [r for (seed, s), (_, r) in zip(jobs, done) if s == a.scalings[0] and "error" not in r]
     ref = [r for (seed, s), (_, r) in zip(jobs, done) if s == a.scalings[1] and "error" not in r]
-    summary = {"profile": a.profile, "sample": a.sample, "seeds": a.seeds, "scalings": a.scalings,
+    summary = {"profile": a.profile, "sample": a.sample, "seeds": a.seeds, "reference_seeds": ref_seeds,
+               "scalings": a.scalings,
                "common_overrides": COMMON + a.sets, "runs": {"device": dev, "reference": ref},
                "errors": errors, "comparison": {}, "paired": {}}
     if dev and ref:
