@@ -67,11 +67,12 @@ def rms(residual):
 
 def _tick(i, record):
     """Tick label of record ``i``: its model (effects and, from its params, the preparation),
-    one part per line, each wrapped to ~24 characters so neighbouring labels do not overlap."""
+    one part per line, each wrapped to ~18 characters so neighbouring labels do not overlap (24
+    overlapped with three records of long effect names)."""
     import textwrap
     from .compare import record_label
     label = record_label(record)
-    parts = [textwrap.fill(p, 24) for p in label.split(" + ")]
+    parts = [textwrap.fill(p, 18) for p in label.split(" + ")]
     return f"{i}: " + "\n+ ".join(parts)
 
 
