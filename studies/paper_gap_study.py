@@ -5,8 +5,8 @@ Baseline: the paper's model as the paper states it (params/base.yaml: gravity de
 cloud, mu_f 0.7, mu_r 0.6, kn = ks = 1e7 N/m), sample 1, seeds 1-4, on one profile (default smoke).
 Measurements: params/measurements/paper.yaml with ``--only porosity,coordination_number`` (the
 paper's Table 2 and section 4.3 DEM values; a truncated profile misses the sieve curves by
-construction, and the angle of repose needs the repose test, left out here: the smoke heap is 4-6
-grains tall). Candidates (:data:`CANDIDATES`, the loop's ``--candidate`` syntax): the
+construction; the angle of repose needs the repose test: ``--joint`` adds it, see :func:`joint`).
+Candidates (:data:`CANDIDATES`, the loop's ``--candidate`` syntax): the
 preparation (fill friction with the fill method as context; the fill method at the default fill
 friction 0.01 as a choice), the rolling-radius convention, a weaker rolling resistance, the
 deposit's damping, the GSD truncation, and the library effects cohesion, twisting resistance and
@@ -24,6 +24,7 @@ the plan table, summary.json) are copied to --results.
 Run (one simulation at a time by default: SCORIA_LOOP_JOBS=1; resumable, finished runs reused):
     /usr/bin/python3 studies/paper_gap_study.py [--profile smoke] [--out runs/paper_gap_smoke]
         [--results results/paper_gap/smoke]
+    /usr/bin/python3 studies/paper_gap_study.py --joint [--repose-profile smoke]   # both tests, 2 rounds
 This driver runs under any Python 3 and never imports the analysis package (it calls the CLI).
 """
 import argparse
