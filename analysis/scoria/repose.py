@@ -316,6 +316,16 @@ def measure_run(run_dir, n_sectors=8, spheres=None):
                                f"'domain.min': {exc}") from None
     if not all(math.isfinite(v) for v in (floor_z, *(axis or ()))):
         raise ScoriaInputError(f"{meta_path}: 'repose.floor_z' / 'repose.axis_xy' must be finite numbers")
+    top = rep.get("fill_top")
+    if isinstance(top, (int, float)) and math.isfinite(top):
+        # a heap slumps from its column: a grain resting wholly above the settled column's top was
+        # carried up by the lifted vessel (a plug jammed in it), and the heap is not the test's
+        above = int(np.sum(centres[:, 2] - radii > top))
+        if above:
+            raise ScoriaInputError(f"{run_dir}: {above} of {len(radii)} grains rest above the filled "
+                                   f"column's top (meta.yaml repose.fill_top = {top:.4g} m): they were "
+                                   "carried up by the lifted vessel, so this is not a heap (rerun with "
+                                   "another seed, or a wider vessel)")
     try:
         res = angle_of_repose(centres, radii, floor_z, axis, n_sectors=n_sectors)
     except ScoriaInputError as exc:

@@ -90,6 +90,23 @@ def test_cli_writes_contract_json(tmp_path, capsys):
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
 
 
+def test_plug_carried_up_by_the_vessel_is_not_a_heap(tmp_path, capsys):
+    """A dense column can jam in the lifted cylinder (a smoke heap of the joint paper-gap study,
+    seed 3, left a plug at 0.12-0.18 m over a 0.087 m column and read as 83 deg)."""
+    c, r = synthetic_cone(31.0, 0.1, 0.0015, seed=6, floor_z=0.0)
+    meta = {"format_version": 1, "kind": "repose", "name": "heap", "sample": "sample1",
+            "repose": {"floor_z": 0.0, "axis_xy": [0.0, 0.0], "fill_top": 0.09}}
+    _write_run(tmp_path / "heap", c, r, meta)
+    assert main(["repose", str(tmp_path / "heap")]) == 0          # every grain below the top: a heap
+    plug = np.column_stack([np.zeros(5), np.zeros(5), 0.14 + 0.004 * np.arange(5)])
+    _write_run(tmp_path / "plug", np.vstack([c, plug]), np.concatenate([r, np.full(5, 0.0015)]), meta)
+    capsys.readouterr()
+    assert main(["repose", str(tmp_path / "plug")]) == 2
+    err = capsys.readouterr().err
+    assert "5 of" in err and "carried up by the lifted vessel" in err
+    assert not (tmp_path / "plug" / "repose").exists()
+
+
 def test_cli_bad_input_exit_2_nothing_written(tmp_path, capsys):
     run = tmp_path / "broken"
     os.makedirs(run)
