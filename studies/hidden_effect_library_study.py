@@ -28,7 +28,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from model_error_loop_study import ROOT, pool, scoria, table_jobs  # noqa: E402
+from model_error_loop_study import ROOT, candidate_args, pool, scoria, table_jobs  # noqa: E402
 
 NOISE = os.path.join(ROOT, "params", "measurements", "smoke_noise.yaml")
 #: What a laboratory (specimen: bulk and lower-half porosity, N_c of all spheres by CT, rattlers,
@@ -53,10 +53,6 @@ CASES = {
 }
 
 
-def _cands(names):
-    return [a for c in names for a in ("--candidate", c)]
-
-
 def both_tests(name, sets, seeds, runs, profile, repose_profile):
     """Specimens and heaps of one model (``sets``) at ``seeds``: (specimen dirs, heap dirs)."""
     args = [x for s in sets for x in ("--set", s)]
@@ -73,7 +69,7 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
     runs = os.path.join(out, "runs")
     meas = run_data_only(case, out, profile, repose_profile)
     dj = os.path.join(out, f"diagnosis_{case}.json")
-    scoria("diagnose", meas, "--baseline", *base, "--runs", *plan_runs, "--out", dj, *_cands(CANDIDATES))
+    scoria("diagnose", meas, "--baseline", *base, "--runs", *plan_runs, "--out", dj, *candidate_args(CANDIDATES))
     with open(dj) as fh:
         diag = json.load(fh)
     top = diag["candidates"][0] if diag["candidates"] else None
@@ -113,7 +109,7 @@ def main(argv=None):
     # the plan needs a measurements file naming every observable and test: the first case's data
     first = run_data_only(a.cases[0], out, a.profile, a.repose_profile)
     scoria("diagnose", first, "--baseline", *base[0], *base[1], "--plan", os.path.join(out, "plan"),
-           "--plan-name", "hidden_library", "--seeds", PLAN_SEEDS, *_cands(CANDIDATES))
+           "--plan-name", "hidden_library", "--seeds", PLAN_SEEDS, *candidate_args(CANDIDATES))
     plan_runs = []
     for test, prof, cmd in (("specimen", a.profile, "specimen"), ("repose", a.repose_profile, "repose")):
         table = os.path.join(out, "plan", f"hidden_library_{test}.table")

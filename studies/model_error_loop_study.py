@@ -141,8 +141,13 @@ def table_jobs(path, folder):
     return jobs
 
 
+def candidate_args(names):
+    """``--candidate NAME`` for each name: the diagnose arguments of a candidate list."""
+    return [a for c in names for a in ("--candidate", c)]
+
+
 def _cands(cfg, key="candidates"):
-    return [a for c in cfg[key] for a in ("--candidate", c)]
+    return candidate_args(cfg[key])
 
 
 def run_loop(work, profile="smoke", progress=True, **overrides):

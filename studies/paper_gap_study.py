@@ -39,7 +39,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 os.environ.setdefault("SCORIA_LOOP_JOBS", "1")
 
-from model_error_loop_study import ROOT, pool, scoria, table_jobs  # noqa: E402
+from model_error_loop_study import ROOT, candidate_args, pool, scoria, table_jobs  # noqa: E402
 
 PAPER = os.path.join(ROOT, "params", "measurements", "paper.yaml")
 ONLY = "porosity,coordination_number"
@@ -88,10 +88,6 @@ JOINT_PLAN_SEEDS = "1,2"
 ROUND2 = ["numerics.damping=0.05,0.1", "rolling_resistance.mu_r=0.3,0.45", "rolling_resistance.radius=pfc_effective"]
 
 
-def _cands(names):
-    return [a for c in names for a in ("--candidate", c)]
-
-
 def measurement_variants(out):
     """paper.yaml with its coordination numbers read as each definition: {definition: path}."""
     with open(PAPER) as fh:
@@ -127,6 +123,25 @@ def _summary_of(diag):
             for n, d in diag.items()}
 
 
+def _publish(out, results, files, compares, text, log_name):
+    """Copy ``files`` (paths under ``out``) flat into ``results``, each compare folder's JSON and
+    residual figure, and the CLI outputs ``text`` into ``results/log_name``; print the outputs."""
+    os.makedirs(results, exist_ok=True)
+    for f in files:
+        shutil.copyfile(os.path.join(out, f), os.path.join(results, os.path.basename(f)))
+    for c in compares:
+        os.makedirs(os.path.join(results, c), exist_ok=True)
+        for f in ("compare.json", "residuals.png"):
+            src = os.path.join(out, c, f)
+            if os.path.exists(src):
+                shutil.copyfile(src, os.path.join(results, c, f))
+    with open(os.path.join(results, log_name), "w") as fh:
+        for k, v in text.items():
+            fh.write(f"## {k}\n{v}\n")
+    print("\n".join(f"## {k}\n{v}" for k, v in text.items()))
+    print(f"results in {results}")
+
+
 def joint(a, out, results, base):
     """The cross-test diagnosis: specimens on ``a.profile``, heaps on ``a.repose_profile``."""
     runs = os.path.join(out, "runs_joint")
@@ -136,9 +151,9 @@ def joint(a, out, results, base):
     text, diag = {}, {}
     scoria("diagnose", PAPER, "--only", JOINT_ONLY, "--baseline", *base, *heaps, "--plan",
            os.path.join(out, "plan_joint"), "--plan-name", "paper_gap_joint", "--seeds", JOINT_PLAN_SEEDS,
-           *_cands(JOINT))
+           *candidate_args(JOINT))
     scoria("diagnose", PAPER, "--only", ONLY, "--baseline", *base, "--plan", os.path.join(out, "plan_relax"),
-           "--plan-name", "paper_gap_relax", "--seeds", JOINT_PLAN_SEEDS, *_cands(SPECIMEN_ONLY))
+           "--plan-name", "paper_gap_relax", "--seeds", JOINT_PLAN_SEEDS, *candidate_args(SPECIMEN_ONLY))
     # one folder per test: the two tables name their rows alike
     spec = pool(table_jobs(os.path.join(out, "plan_joint", "paper_gap_joint_specimen.table"),
                            os.path.join(runs, "specimen")), a.profile, progress=True)
@@ -151,13 +166,13 @@ def joint(a, out, results, base):
         dj = os.path.join(out, f"diagnosis_joint_{name}.json")
         text[f"diagnose_joint_{name}"] = scoria(
             "diagnose", path, "--only", f"porosity,{name},angle_of_repose_deg", "--baseline", *base, *heaps,
-            "--runs", *spec, *rep, "--out", dj, *_cands(JOINT))
+            "--runs", *spec, *rep, "--out", dj, *candidate_args(JOINT))
         with open(dj) as fh:
             diag[f"joint_{name}"] = json.load(fh)
         dj = os.path.join(out, f"diagnosis_specimen_{name}.json")
         text[f"diagnose_specimen_{name}"] = scoria(
             "diagnose", path, "--only", f"porosity,{name}", "--baseline", *base, "--runs", *spec, *relax,
-            "--out", dj, *_cands(JOINT + SPECIMEN_ONLY))
+            "--out", dj, *candidate_args(JOINT + SPECIMEN_ONLY))
         with open(dj) as fh:
             diag[f"specimen_{name}"] = json.load(fh)
     # the loop's rule: a fix on a confident match; the first N_c reading whose joint diagnosis is a
@@ -183,7 +198,7 @@ def joint(a, out, results, base):
     r2 = os.path.join(runs, "round2")
     scoria("diagnose", meas[fix_from], "--only", only, "--baseline", *fixed, *fixed_heaps, "--plan",
            os.path.join(out, "plan_joint2"), "--plan-name", "paper_gap_joint2", "--seeds", JOINT_PLAN_SEEDS,
-           *_cands(ROUND2))
+           *candidate_args(ROUND2))
     spec2 = pool([(o, x + setargs) for o, x in table_jobs(
         os.path.join(out, "plan_joint2", "paper_gap_joint2_specimen.table"), os.path.join(r2, "specimen"))],
         a.profile, progress=True)
@@ -192,7 +207,7 @@ def joint(a, out, results, base):
         a.repose_profile, progress=True, command="repose")
     dj = os.path.join(out, "diagnosis_joint2.json")
     text["diagnose_joint2"] = scoria("diagnose", meas[fix_from], "--only", only, "--baseline", *fixed,
-                                     *fixed_heaps, "--runs", *spec2, *rep2, "--out", dj, *_cands(ROUND2))
+                                     *fixed_heaps, "--runs", *spec2, *rep2, "--out", dj, *candidate_args(ROUND2))
     with open(dj) as fh:
         diag["joint2"] = json.load(fh)
     sets2 = sets + _fix_sets(diag["joint2"]["candidates"][0])
@@ -216,7 +231,6 @@ def joint(a, out, results, base):
                "verdicts": _summary_of(diag)}
     with open(os.path.join(out, "summary_joint.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
-    os.makedirs(results, exist_ok=True)
     files = ["summary_joint.json", "history_joint.jsonl", "history_joint.png",
              *[f"diagnosis_{k}.json" for k in diag],
              os.path.join("plan_joint", "paper_gap_joint_specimen.table"),
@@ -224,19 +238,8 @@ def joint(a, out, results, base):
              os.path.join("plan_relax", "paper_gap_relax_specimen.table"),
              os.path.join("plan_joint2", "paper_gap_joint2_specimen.table"),
              os.path.join("plan_joint2", "paper_gap_joint2_repose.table")]
-    for f in files:
-        shutil.copyfile(os.path.join(out, f), os.path.join(results, os.path.basename(f)))
-    for c in ("compare_joint_baseline", "compare_joint_fixed", "compare_joint_fixed2"):
-        os.makedirs(os.path.join(results, c), exist_ok=True)
-        for f in ("compare.json", "residuals.png"):
-            src = os.path.join(out, c, f)
-            if os.path.exists(src):
-                shutil.copyfile(src, os.path.join(results, c, f))
-    with open(os.path.join(results, "loop_output_joint.txt"), "w") as fh:
-        for k, v in text.items():
-            fh.write(f"## {k}\n{v}\n")
-    print("\n".join(f"## {k}\n{v}" for k, v in text.items()))
-    print(f"results in {results}")
+    _publish(out, results, files, ("compare_joint_baseline", "compare_joint_fixed", "compare_joint_fixed2"),
+             text, "loop_output_joint.txt")
 
 
 def main(argv=None):
@@ -259,7 +262,7 @@ def main(argv=None):
                                                                      f"{a.profile}_joint")), base)
     meas = measurement_variants(out)
     scoria("diagnose", PAPER, "--only", ONLY, "--baseline", *base, "--plan", os.path.join(out, "plan"),
-           "--plan-name", "paper_gap", *_cands(CANDIDATES))
+           "--plan-name", "paper_gap", *candidate_args(CANDIDATES))
     table = os.path.join(out, "plan", "paper_gap_specimen.table")
     plan = pool(table_jobs(table, runs), a.profile, progress=True)
     hist = os.path.join(out, "history.jsonl")
@@ -269,7 +272,7 @@ def main(argv=None):
     for name, path in meas.items():
         dj = os.path.join(out, f"diagnosis_{name}.json")
         text[f"diagnose_{name}"] = scoria("diagnose", path, "--only", f"porosity,{name}", "--baseline", *base,
-                                          "--runs", *plan, "--out", dj, *_cands(COLLECT))
+                                          "--runs", *plan, "--out", dj, *candidate_args(COLLECT))
         with open(dj) as fh:
             diag[name] = json.load(fh)
     # the loop's rule: a fix only on a confident match. The paper does not define its N_c, so the
@@ -292,22 +295,9 @@ def main(argv=None):
                "verdicts": _summary_of(diag)}
     with open(os.path.join(out, "summary.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
-    os.makedirs(results, exist_ok=True)
-    for f in ["summary.json", "history.jsonl", "history.png", *[os.path.basename(p) for p in meas.values()],
-              *[f"diagnosis_{n}.json" for n in meas], os.path.join("plan", "paper_gap_specimen.table")]:
-        dst = os.path.join(results, os.path.basename(f))
-        shutil.copyfile(os.path.join(out, f), dst)
-    for c in ("compare_baseline", "compare_fixed"):
-        os.makedirs(os.path.join(results, c), exist_ok=True)
-        for f in ("compare.json", "residuals.png"):
-            src = os.path.join(out, c, f)
-            if os.path.exists(src):
-                shutil.copyfile(src, os.path.join(results, c, f))
-    with open(os.path.join(results, "loop_output.txt"), "w") as fh:
-        for k, v in text.items():
-            fh.write(f"## {k}\n{v}\n")
-    print("\n".join(f"## {k}\n{v}" for k, v in text.items()))
-    print(f"results in {results}")
+    files = ["summary.json", "history.jsonl", "history.png", *[os.path.basename(p) for p in meas.values()],
+             *[f"diagnosis_{n}.json" for n in meas], os.path.join("plan", "paper_gap_specimen.table")]
+    _publish(out, results, files, ("compare_baseline", "compare_fixed"), text, "loop_output.txt")
 
 
 if __name__ == "__main__":
