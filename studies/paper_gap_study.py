@@ -25,6 +25,7 @@ Run (one simulation at a time by default: SCORIA_LOOP_JOBS=1; resumable, finishe
     /usr/bin/python3 studies/paper_gap_study.py [--profile smoke] [--out runs/paper_gap_smoke]
         [--results results/paper_gap/smoke]
     /usr/bin/python3 studies/paper_gap_study.py --joint [--repose-profile smoke]   # both tests, 2 rounds
+        # + the pair round: round 1's best pair of changes (scoria.pairs) rerun with both at once
 This driver runs under any Python 3 and never imports the analysis package (it calls the CLI).
 """
 import argparse
@@ -142,6 +143,18 @@ def _publish(out, results, files, compares, text, log_name):
     print(f"results in {results}")
 
 
+def _rerun_both(a, folder, sets):
+    """The model with ``sets`` (KEY=VALUE) at every seed as specimens (``a.profile``) and heaps
+    (``a.repose_profile``) in ``folder``: (specimen run folders, heap run folders)."""
+    args = [x for v in sets for x in ("--set", v)]
+    tag = "+".join(sets)
+    spec = pool([(os.path.join(folder, f"fixed-{tag}-seed{s}"), ["--seed", str(s)] + args) for s in SEEDS],
+                a.profile, progress=True)
+    heaps = pool([(os.path.join(folder, f"fixed-repose-{tag}-seed{s}"), ["--seed", str(s)] + args) for s in SEEDS],
+                 a.repose_profile, progress=True, command="repose")
+    return spec, heaps
+
+
 def joint(a, out, results, base):
     """The cross-test diagnosis: specimens on ``a.profile``, heaps on ``a.repose_profile``."""
     runs = os.path.join(out, "runs_joint")
@@ -182,11 +195,7 @@ def joint(a, out, results, base):
     fix_from = matched[0] if matched else NC_DEFINITIONS[-1]
     sets = _fix_sets(diag[f"joint_{fix_from}"]["candidates"][0])
     setargs = [x for v in sets for x in ("--set", v)]
-    tag = "+".join(sets)
-    fixed = pool([(os.path.join(runs, f"fixed-{tag}-seed{s}"), ["--seed", str(s)] + setargs) for s in SEEDS],
-                 a.profile, progress=True)
-    fixed_heaps = pool([(os.path.join(runs, f"fixed-repose-{tag}-seed{s}"), ["--seed", str(s)] + setargs)
-                        for s in SEEDS], a.repose_profile, progress=True, command="repose")
+    fixed, fixed_heaps = _rerun_both(a, runs, sets)
     hist = os.path.join(out, "history_joint.jsonl")
     if os.path.exists(hist):
         os.remove(hist)
@@ -211,23 +220,31 @@ def joint(a, out, results, base):
     with open(dj) as fh:
         diag["joint2"] = json.load(fh)
     sets2 = sets + _fix_sets(diag["joint2"]["candidates"][0])
-    args2 = [x for v in sets2 for x in ("--set", v)]
-    tag2 = "+".join(sets2)
-    fixed2 = pool([(os.path.join(r2, f"fixed-{tag2}-seed{s}"), ["--seed", str(s)] + args2) for s in SEEDS],
-                  a.profile, progress=True)
-    fixed2_heaps = pool([(os.path.join(r2, f"fixed-repose-{tag2}-seed{s}"), ["--seed", str(s)] + args2)
-                         for s in SEEDS], a.repose_profile, progress=True, command="repose")
+    fixed2, fixed2_heaps = _rerun_both(a, r2, sets2)
     text["compare_joint_fixed2"] = scoria("compare", meas[fix_from], "--only", only, *fixed2, *fixed2_heaps,
                                           "--out", os.path.join(out, "compare_joint_fixed2"), "--history", hist)
+    # the pair round: round 1's best pair of changes (scoria.pairs: additive, from one-at-a-time
+    # runs) rerun with both at once on the round-1 baseline; its compare judges the additivity
+    pair_sets, d1 = None, diag[f"joint_{fix_from}"]
+    if d1.get("pair_verdict") in ("pair", "pairs_cannot_tell_apart"):
+        top = d1["pairs"][0]
+        by_name = {c["candidate"]: c for c in d1["candidates"]}
+        pair_sets = [x for n, v in zip(top["candidates"], top["strengths"])
+                     for x in _fix_sets({**by_name[n], "strength": v})]
+        fixedp, fixedp_heaps = _rerun_both(a, os.path.join(runs, "pair"), pair_sets)
+        text["compare_joint_pair"] = scoria("compare", meas[fix_from], "--only", only, *fixedp, *fixedp_heaps,
+                                            "--out", os.path.join(out, "compare_joint_pair"), "--history", hist)
     text["history_joint"] = scoria("history", hist, "--figure", os.path.join(out, "history_joint.png"))
     summary = {"profile": a.profile, "repose_profile": a.repose_profile, "seeds": list(SEEDS),
                "plan_seeds": JOINT_PLAN_SEEDS, "only": JOINT_ONLY, "candidates": JOINT,
                "specimen_only_candidates": SPECIMEN_ONLY, "fix": sets, "fix_from": fix_from,
                "fix_verdict": diag[f"joint_{fix_from}"]["verdict"], "round2_candidates": ROUND2,
                "fix2": sets2, "fix2_verdict": diag["joint2"]["verdict"],
+               "pair": pair_sets, "pair_verdict": d1.get("pair_verdict"),
                "n_simulations": {"specimens": len(base) + len(spec) + len(relax) + len(fixed) + len(spec2)
-                                 + len(fixed2),
-                                 "heaps": len(heaps) + len(rep) + len(fixed_heaps) + len(rep2) + len(fixed2_heaps)},
+                                 + len(fixed2) + (len(SEEDS) if pair_sets else 0),
+                                 "heaps": len(heaps) + len(rep) + len(fixed_heaps) + len(rep2) + len(fixed2_heaps)
+                                 + (len(SEEDS) if pair_sets else 0)},
                "verdicts": _summary_of(diag)}
     with open(os.path.join(out, "summary_joint.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
@@ -238,8 +255,8 @@ def joint(a, out, results, base):
              os.path.join("plan_relax", "paper_gap_relax_specimen.table"),
              os.path.join("plan_joint2", "paper_gap_joint2_specimen.table"),
              os.path.join("plan_joint2", "paper_gap_joint2_repose.table")]
-    _publish(out, results, files, ("compare_joint_baseline", "compare_joint_fixed", "compare_joint_fixed2"),
-             text, "loop_output_joint.txt")
+    _publish(out, results, files, ("compare_joint_baseline", "compare_joint_fixed", "compare_joint_fixed2")
+             + (("compare_joint_pair",) if pair_sets else ()), text, "loop_output_joint.txt")
 
 
 def main(argv=None):

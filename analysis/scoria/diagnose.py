@@ -179,14 +179,9 @@ def _band_terms(lo, hi, var, meas, sigma):
     return _chi2_terms(np.clip(meas, lo, hi), var, meas, sigma)
 
 
-def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
-    """Best strength of one candidate: dict with ``strength``, ``strength_sigma``, ``interval``,
-    ``chi2``, ``terms`` (per point), ``at_edge`` (the interval touches the explored range).
-
-    ``mode``: "anchored" (the baseline is the strength s0: extrapolate away from it),
-    "unanchored" (a candidate with context, fitted to its own runs: extrapolate both ways) or
-    "categorical" (judged at its level, s = 1, only). ``bounds`` (lo, hi), either None: the
-    physical range the search never leaves (an effect's range; >= 0 for a key whose values are)."""
+def search_grid(model, mode, bounds, points):
+    """The strengths searched for one candidate (see fit_candidate): the plan's range plus a
+    modest extrapolation, inside ``bounds``; one point (s = 1) for a categorical candidate."""
     lo, hi = model.range
     # Allow a modest extrapolation (EXTRAPOLATE x the explored span) beyond the strength farthest
     # from "effect absent", so a truth just past the plan's largest strength is still found.
@@ -202,7 +197,18 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
     if bounds is not None and mode != "categorical":
         lo = lo if bounds[0] is None else max(lo, bounds[0])
         hi = hi if bounds[1] is None else min(hi, bounds[1])
-    grid = np.linspace(lo, hi, GRID_POINTS if hi > lo else 1)
+    return np.linspace(lo, hi, points if hi > lo else 1)
+
+
+def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
+    """Best strength of one candidate: dict with ``strength``, ``strength_sigma``, ``interval``,
+    ``chi2``, ``terms`` (per point), ``at_edge`` (the interval touches the explored range).
+
+    ``mode``: "anchored" (the baseline is the strength s0: extrapolate away from it),
+    "unanchored" (a candidate with context, fitted to its own runs: extrapolate both ways) or
+    "categorical" (judged at its level, s = 1, only). ``bounds`` (lo, hi), either None: the
+    physical range the search never leaves (an effect's range; >= 0 for a key whose values are)."""
+    grid = search_grid(model, mode, bounds, GRID_POINTS)
     chi = np.array([_band_terms(*model.band(s), meas, sigma).sum() for s in grid])
     # a band can make chi2 flat over a stretch: the best strength is the middle of the minima
     ties = np.flatnonzero(chi <= chi.min() + 1e-9 * max(1.0, chi.min()))
@@ -290,6 +296,10 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
                         "p_value": p_base, "acceptable": p_base >= P_ACCEPT, "terms": b_terms.tolist()},
            "candidates": results, "labels": list(labels), "separating": None,
            "thresholds": {"p_accept": P_ACCEPT, "dchi2_decisive": DCHI2_DECISIVE}}
+    # two changes together (scoria.pairs), only when the baseline fails: a proposal for the next run
+    from .pairs import fit_pairs, pair_verdict
+    out["pairs"] = [] if p_base >= P_ACCEPT else fit_pairs(results, b_mean, meas, sigma, bounds)
+    out["pair_verdict"], out["pair_message"] = pair_verdict(out["pairs"], results[0]["chi2"] if results else chi2_base)
     good = [r for r in results if r["acceptable"]]
     dofs = [r["model"].scatter_dof for r in results]
     out["scatter_dof"] = min(dofs) if dofs else 0
@@ -373,7 +383,9 @@ def _separating(a, b, labels, sigma, extra, neutral):
 
 def as_json(result):
     """The diagnosis without internal objects (for ``diagnosis.json``)."""
-    out = {k: v for k, v in result.items() if k != "candidates"}
+    out = {k: v for k, v in result.items() if k not in ("candidates", "pairs")}
+    out["pairs"] = [{k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in r.items()}
+                    for r in result.get("pairs", [])]
     out["candidates"] = []
     for r in result["candidates"]:
         out["candidates"].append({k: (v.tolist() if isinstance(v, np.ndarray) else v)
@@ -545,6 +557,8 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
                  evidence=_evidence(point_groups, result["baseline"]["terms"], r["terms"]))
         top = max(r["evidence"], key=lambda e: e["delta_chi2"])
         r["carried_by"] = f"{top['test']} {top['sample']}" if top["delta_chi2"] > 0 else None
+    for r in result["pairs"]:
+        r["evidence"] = _evidence(point_groups, result["baseline"]["terms"], r["terms"])
     result["ignored"] = ignored
     result["baseline_effects"] = base_fx
     result["n_simulations"] = len(baseline_runs) + len(used)

@@ -149,6 +149,15 @@ def diagnosis_lines(result):
                 for e in r["evidence"]) + (f"; carried by {r['carried_by']}" if r.get("carried_by") else ""))
     lines.extend(f"warning: {w}" for w in result.get("warnings", []))
     lines.append(f"verdict: {result['verdict']}: {result['message']}")
+    pairs = result.get("pairs") or []
+    if pairs:
+        lines.append(f"two changes together (additive, scoria.pairs; dof {pairs[0]['dof']}), best {min(3, len(pairs))} "
+                     f"of {len(pairs)}:")
+        for r in pairs[:3]:
+            lines.append(f"  {' + '.join(r['candidates']):<60} chi2/dof {r['chi2_per_dof']:>7.3g}  p {r['p_value']:>7.2g}"
+                         "  strengths " + ", ".join(f"{s:.4g} [{iv[0]:.3g}, {iv[1]:.3g}]"
+                                                    for s, iv in zip(r["strengths"], r["interval_95"])))
+        lines.append(f"pair verdict: {result['pair_verdict']}: {result['pair_message']}")
     return lines
 
 
