@@ -28,7 +28,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from model_error_loop_study import ROOT, candidate_args, pool, scoria, table_jobs  # noqa: E402
+from model_error_loop_study import ROOT, both_tests, candidate_args, pool, scoria, table_jobs  # noqa: E402
 
 NOISE = os.path.join(ROOT, "params", "measurements", "smoke_noise.yaml")
 #: What a laboratory (specimen: bulk and lower-half porosity, N_c of all spheres by CT, rattlers,
@@ -53,14 +53,9 @@ CASES = {
 }
 
 
-def both_tests(name, sets, seeds, runs, profile, repose_profile):
-    """Specimens and heaps of one model (``sets``) at ``seeds``: (specimen dirs, heap dirs)."""
-    args = [x for s in sets for x in ("--set", s)]
-    spec = pool([(os.path.join(runs, f"{name}-specimen-s{s}"), ["--seed", str(s)] + args) for s in seeds],
-                profile, progress=True)
-    heap = pool([(os.path.join(runs, f"{name}-repose-s{s}"), ["--seed", str(s)] + args) for s in seeds],
-                repose_profile, progress=True, command="repose")
-    return spec, heap
+def _named(runs, name):
+    """Run folders RUNS/NAME-specimen-sS and RUNS/NAME-repose-sS."""
+    return lambda test, seed: os.path.join(runs, f"{name}-{test}-s{seed}")
 
 
 def run_case(case, out, base, plan_runs, profile, repose_profile):
@@ -85,7 +80,7 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
     row["ok"] = (not diag["verdict"] == "match") if truth is None else row["right_effect_named"]
     if diag["verdict"] == "match" and top:
         fit = f"{top['key']}={top['strength']:.4g}"
-        fixed = both_tests(f"fixed-{case}-{fit}", [fit], MODEL_SEEDS, runs, profile, repose_profile)
+        fixed = both_tests(_named(runs, f"fixed-{case}-{fit}"), [fit], MODEL_SEEDS, profile, repose_profile)
         cj = os.path.join(out, f"compare_fixed_{case}")
         scoria("compare", meas, *fixed[0], *fixed[1], "--out", cj)
         with open(os.path.join(cj, "compare.json")) as fh:
@@ -105,7 +100,7 @@ def main(argv=None):
     out = os.path.abspath(a.out or os.path.join(ROOT, "runs", f"hidden_library_{a.profile}"))
     runs = os.path.join(out, "runs")
     os.makedirs(runs, exist_ok=True)
-    base = both_tests("baseline", [], MODEL_SEEDS, runs, a.profile, a.repose_profile)
+    base = both_tests(_named(runs, "baseline"), [], MODEL_SEEDS, a.profile, a.repose_profile)
     # the plan needs a measurements file naming every observable and test: the first case's data
     first = run_data_only(a.cases[0], out, a.profile, a.repose_profile)
     scoria("diagnose", first, "--baseline", *base[0], *base[1], "--plan", os.path.join(out, "plan"),
@@ -135,7 +130,7 @@ def main(argv=None):
 def run_data_only(case, out, profile, repose_profile):
     """The measurements file of one case (its data runs made): what --plan reads its tests from."""
     hidden, _ = CASES[case]
-    data = both_tests(f"data-{case}", [hidden], DATA_SEEDS, os.path.join(out, "runs"), profile, repose_profile)
+    data = both_tests(_named(os.path.join(out, "runs"), f"data-{case}"), [hidden], DATA_SEEDS, profile, repose_profile)
     meas = os.path.join(out, f"meas_{case}.yaml")
     scoria("measurements", "from-runs", *data[0], *data[1], "--out", meas, "--observables", OBSERVABLES,
            "--noise-from", NOISE, "--seed", "5")

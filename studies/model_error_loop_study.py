@@ -141,6 +141,17 @@ def table_jobs(path, folder):
     return jobs
 
 
+def both_tests(folder_of, sets, seeds, profile, repose_profile):
+    """One model (``sets``: KEY=VALUE overrides) at ``seeds`` as specimens on ``profile`` and heaps
+    on ``repose_profile``, each in ``folder_of(test, seed)`` (test "specimen" or "repose"):
+    (specimen run folders, heap run folders)."""
+    args = [x for v in sets for x in ("--set", v)]
+    spec = pool([(folder_of("specimen", s), ["--seed", str(s)] + args) for s in seeds], profile, progress=True)
+    heaps = pool([(folder_of("repose", s), ["--seed", str(s)] + args) for s in seeds], repose_profile,
+                 progress=True, command="repose")
+    return spec, heaps
+
+
 def candidate_args(names):
     """``--candidate NAME`` for each name: the diagnose arguments of a candidate list."""
     return [a for c in names for a in ("--candidate", c)]

@@ -40,7 +40,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 os.environ.setdefault("SCORIA_LOOP_JOBS", "1")
 
-from model_error_loop_study import ROOT, candidate_args, pool, scoria, table_jobs  # noqa: E402
+from model_error_loop_study import ROOT, both_tests, candidate_args, pool, scoria, table_jobs  # noqa: E402
 
 PAPER = os.path.join(ROOT, "params", "measurements", "paper.yaml")
 ONLY = "porosity,coordination_number"
@@ -144,15 +144,10 @@ def _publish(out, results, files, compares, text, log_name):
 
 
 def _rerun_both(a, folder, sets):
-    """The model with ``sets`` (KEY=VALUE) at every seed as specimens (``a.profile``) and heaps
-    (``a.repose_profile``) in ``folder``: (specimen run folders, heap run folders)."""
-    args = [x for v in sets for x in ("--set", v)]
+    """The model with ``sets`` at every seed, both tests (FOLDER/fixed[-repose]-TAG-seedS)."""
     tag = "+".join(sets)
-    spec = pool([(os.path.join(folder, f"fixed-{tag}-seed{s}"), ["--seed", str(s)] + args) for s in SEEDS],
-                a.profile, progress=True)
-    heaps = pool([(os.path.join(folder, f"fixed-repose-{tag}-seed{s}"), ["--seed", str(s)] + args) for s in SEEDS],
-                 a.repose_profile, progress=True, command="repose")
-    return spec, heaps
+    return both_tests(lambda test, s: os.path.join(folder, f"fixed-{'repose-' if test == 'repose' else ''}{tag}-seed{s}"),
+                      sets, SEEDS, a.profile, a.repose_profile)
 
 
 def joint(a, out, results, base):
