@@ -80,10 +80,11 @@ def scoria(*args, check=True):
 def simulate(job, profile, sample="sample1", command="specimen"):
     """One run via ``launch.py COMMAND`` (specimen or repose), then ``scoria analyze`` (or ``scoria
     repose``); returns (out_dir, error text or ''). A run that already has its analysis JSON is
-    reused (resume after a kill)."""
+    reused (resume after a kill); a heap is measured again every time (a second), so the current
+    ``scoria repose`` judges it (it refuses a plug jammed in the lifted vessel: NOT_A_HEAP)."""
     out, args = job
     analysis = os.path.join(out, "repose" if command == "repose" else "analysis", "analysis.json")
-    if os.path.isfile(analysis):
+    if os.path.isfile(analysis) and command != "repose":
         return out, ""
     log = out + ".log"
     code = 0
@@ -106,6 +107,9 @@ def simulate(job, profile, sample="sample1", command="specimen"):
     return out, "" if code == 0 else f"launch.py exit {code}: " + open(log).read()[-1500:]
 
 
+#: Part of ``scoria repose``'s refusal of a run that left no heap: such a run is left out of the
+#: pool's result (with a note), it is the test's outcome, not a failure of the study.
+NOT_A_HEAP = "so this is not a heap"
 JOBS = int(os.environ.get("SCORIA_LOOP_JOBS", "2"))    # simulations at a time (1 on a shared machine)
 
 
@@ -120,10 +124,13 @@ def pool(jobs, profile, progress=None, command="specimen"):
                 el = time.time() - t0
                 print(f"[loop] {k}/{len(jobs)} simulations, {el:.0f} s, ~{el / k * (len(jobs) - k):.0f} s left",
                       file=sys.stderr, flush=True)
-    bad = [f"{out}: {err}" for out, err in done if err]
+    for out, err in done:
+        if NOT_A_HEAP in err:
+            print(f"[loop] left out {out}: {err.splitlines()[-1]}", file=sys.stderr, flush=True)
+    bad = [f"{out}: {err}" for out, err in done if err and NOT_A_HEAP not in err]
     if bad:
         raise RuntimeError("simulation failed:\n" + "\n".join(bad))
-    return [out for out, _ in done]
+    return [out for out, err in done if not err]
 
 
 def table_jobs(path, folder):

@@ -2,6 +2,7 @@
 import json
 import math
 import os
+import sys
 
 import numpy as np
 import pytest
@@ -9,6 +10,8 @@ import yaml
 
 from scoria.cli import main
 from scoria.repose import angle_of_repose, synthetic_cone
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 @pytest.mark.parametrize("angle", [25.0, 31.0, 40.0])
@@ -105,6 +108,10 @@ def test_plug_carried_up_by_the_vessel_is_not_a_heap(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "5 of" in err and "carried up by the lifted vessel" in err
     assert not (tmp_path / "plug" / "repose").exists()
+    # the studies' pools leave such a run out by this phrase (they never import scoria)
+    sys.path.insert(0, os.path.join(ROOT, "studies"))
+    from model_error_loop_study import NOT_A_HEAP
+    assert NOT_A_HEAP in err
 
 
 def test_cli_bad_input_exit_2_nothing_written(tmp_path, capsys):
