@@ -210,8 +210,13 @@ case "$cmd" in
         setup
         ensure_slurm
         ensure_chromium
-        say "running the test suite: $VENV/bin/python -m pytest $*"
-        exec "$VENV/bin/python" -m pytest "$@"
+        # One pytest-xdist worker per core, whole files per worker (the yade tests build their
+        # simulations in module fixtures): the yade tests are single-threaded simulations, so on
+        # the 2-core CI machine this halves the wall time. A caller's own -n (or -p no:xdist) wins.
+        par=(-n "${SCORIA_TEST_WORKERS:-auto}" --dist loadfile)
+        case " $* " in *" -n "*|*" -n="*|*" -n"[0-9]*|*"no:xdist"*) par=() ;; esac
+        say "running the test suite: $VENV/bin/python -m pytest ${par[*]} $*"
+        exec "$VENV/bin/python" -m pytest "${par[@]}" "$@"
         ;;
     batch)
         # A SLURM submission, status or wait needs no yade here (the nodes run it), only the

@@ -51,20 +51,42 @@ def need_yade():
         pytest.skip("yade is not on PATH (./run_all.sh setup installs it)")
 
 
+def shared_session_dir(tmp_path_factory, name):
+    """A folder of this test session that every pytest-xdist worker sees (the parent of the
+    workers' own base temps; ``./run_all.sh test`` runs two workers), created on first use."""
+    base = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        base = base.parent
+    folder = base / name
+    folder.mkdir(exist_ok=True)
+    return folder
+
+
 @pytest.fixture(scope="session")
 def smoke_specimen(tmp_path_factory):
-    """Factory: smoke_specimen("sample1") -> path of its exported run folder (built once)."""
+    """Factory: smoke_specimen("sample1") -> path of its exported run folder (built once per test
+    session: the first worker to ask builds it under a file lock, the others wait and reuse it)."""
+    import fcntl
+    shared = shared_session_dir(tmp_path_factory, "smoke_specimens")
     cache = {}
 
     def get(sample):
         need_yade()
         if sample not in cache:
-            out = str(tmp_path_factory.mktemp("smoke") / f"{sample}_smoke")
-            res = launch("specimen", "--sample", sample, "--profile", "smoke", "--out", out)
-            if res.returncode != 0:
-                raise AssertionError(f"smoke specimen {sample} failed ({res.returncode}):\n"
-                                     f"{res.stdout[-3000:]}\n{res.stderr[-3000:]}")
-            cache[sample] = (out, res.stdout + res.stderr)
+            out, log, done = (shared / f"{sample}_smoke", shared / f"{sample}_smoke.log",
+                              shared / f"{sample}_smoke.done")
+            with open(shared / f"{sample}.lock", "w") as lock:
+                fcntl.flock(lock, fcntl.LOCK_EX)      # released when the file closes
+                if not done.exists():
+                    if out.exists():                  # a worker's failed attempt of this session
+                        shutil.rmtree(out)
+                    res = launch("specimen", "--sample", sample, "--profile", "smoke", "--out", str(out))
+                    log.write_text(res.stdout + res.stderr)
+                    if res.returncode != 0:
+                        raise AssertionError(f"smoke specimen {sample} failed ({res.returncode}):\n"
+                                             f"{res.stdout[-3000:]}\n{res.stderr[-3000:]}")
+                    done.touch()
+            cache[sample] = (str(out), log.read_text())
         return cache[sample][0]
 
     get.log = lambda sample: cache[sample][1]
