@@ -18,7 +18,8 @@ within 2 deg.
 Run (one yade at a time per -j; finished runs are reused, so a study grows over sessions):
     /usr/bin/python3 studies/repose_scaling_study.py [--profile smoke] [--seeds 1 2 3]
         [--scalings 3000 1] [--out runs/studies/repose_scaling_smoke] [--archive DIR]
-Results: OUT/summary.json and the printed table (docs/repose.md "Density scaling").
+Results: OUT/summary_s<DEVICE>_vs_s<REFERENCE>.json and the printed table (docs/repose.md "Density
+scaling").
 """
 import argparse
 import concurrent.futures
@@ -97,6 +98,59 @@ def paired(rows_a, rows_b, q):
     return {"n": len(d), "mean": m, "two_se": 2 * sd / math.sqrt(len(d))}
 
 
+TREND_QUANTITIES = ("angle_cone_fit_deg", "angle_height_diameter_deg", "heap_height_m", "heap_base_diameter_m")
+
+
+def trend(groups, quantity, s_device):
+    """Weighted straight line of a heap quantity against log10(s) over every scaling measured.
+
+    ``groups``: {s: [rows]} (rows from :func:`measure`, one heap each; two or more heaps per
+    scaling). Each scaling's mean is weighted by n / sd_pooled^2 (sd pooled over all groups: the
+    heaps' seed scatter does not depend on s as far as measured). Returns the slope per decade of
+    s and its standard error, and the line's difference between ``s_device`` and s = 1 (the bias
+    of the device: fit(s_device) - fit(1)) with its standard error. A trend over several scalings
+    uses every heap, where one device-against-reference pair rests on its two groups only.
+
+    >>> rows = lambda vals: [{"seed": k, "a": v} for k, v in enumerate(vals)]
+    >>> t = trend({1: rows([40, 42, 41]), 100: rows([38, 36, 37]), 3000: rows([35, 36, 34.5])}, "a", 3000)
+    >>> round(t["slope_per_decade"], 2), t["n_heaps"], t["bias_at_device"] < -4
+    (-1.7, 9, True)
+    """
+    levels = sorted(groups)
+    x = [math.log10(v) for v in levels]
+    vals = [[r[quantity] for r in groups[v]] for v in levels]
+    n = [len(v) for v in vals]
+    means = [sum(v) / len(v) for v in vals]
+    dof = sum(k - 1 for k in n)
+    if len(levels) < 2 or dof < 1:
+        raise ValueError("trend: two or more scalings and a repeated one are needed")
+    sd = math.sqrt(sum((a - m) ** 2 for v, m in zip(vals, means) for a in v) / dof)
+    w = [k / sd ** 2 for k in n]
+    sw = sum(w)
+    xm = sum(wi * xi for wi, xi in zip(w, x)) / sw
+    ym = sum(wi * yi for wi, yi in zip(w, means)) / sw
+    sxx = sum(wi * (xi - xm) ** 2 for wi, xi in zip(w, x))
+    slope = sum(wi * (xi - xm) * (yi - ym) for wi, xi, yi in zip(w, x, means)) / sxx
+    se_slope = math.sqrt(1.0 / sxx)
+    d = math.log10(s_device)
+    return {"quantity": quantity, "scalings": levels, "n_per_scaling": n, "means": means,
+            "sd_pooled": sd, "sd_dof": dof, "slope_per_decade": slope, "slope_se": se_slope,
+            "bias_at_device": slope * d, "bias_se": se_slope * d, "n_heaps": sum(n)}
+
+
+def trend_report(out, s_device):
+    """Every heap of the study folder grouped by scaling, and the trend of each quantity."""
+    groups = {}
+    for name in sorted(os.listdir(out)):
+        run = os.path.join(out, name)
+        if name.startswith("s") and "_seed" in name and os.path.isfile(os.path.join(run, "meta.yaml")):
+            scaling, seed = name[1:].split("_seed")
+            row = measure(run, int(seed), float(scaling))
+            if "error" not in row:
+                groups.setdefault(float(scaling), []).append(row)
+    return groups, {q: trend(groups, q, s_device) for q in TREND_QUANTITIES}
+
+
 def archive(rows, dest):
     """Copy what the summary needs of each run (meta.yaml, repose/analysis.json, heap.png)."""
     for r in rows:
@@ -124,9 +178,14 @@ def main(argv=None):
     ap.add_argument("--out", default=None, help="default runs/studies/repose_scaling_PROFILE")
     ap.add_argument("--archive", default=None,
                     help="also copy each run's meta.yaml and repose/ analysis here (for results/)")
+    ap.add_argument("--trend", action="store_true",
+                    help="no runs: every heap of OUT by scaling, each quantity's line against log10(s) and the "
+                         "bias it implies at the first --scalings value (OUT/trend.json)")
     a = ap.parse_args(argv)
     out = a.out or os.path.join(ROOT, "runs", "studies", f"repose_scaling_{a.profile}")
     os.makedirs(out, exist_ok=True)
+    if a.trend:
+        return _print_trend(out, a)
     ref_seeds = a.reference_seeds or a.seeds
     jobs = [(seed, a.scalings[0]) for seed in a.seeds] + [(seed, a.scalings[1]) for seed in ref_seeds]
     with concurrent.futures.ThreadPoolExecutor(a.j) as pool:
@@ -159,15 +218,43 @@ def main(argv=None):
                   f" {c['two_se_of_difference']:8.3g}  {'yes' if c['within_scatter'] else 'NO '}"
                   f"  {p['mean']:9.3g} +- {p['two_se']:.3g} (n {p['n']})")
         print(f"verdict: {json.dumps(summary['verdict'])}")
-    tmp = os.path.join(out, "summary.json.tmp")
+    # one summary per pair of scalings: a study grows over several device scalings
+    name = f"summary_s{a.scalings[0]:g}_vs_s{a.scalings[1]:g}.json"
+    tmp = os.path.join(out, name + ".tmp")
     with open(tmp, "w") as fh:
         json.dump(summary, fh, indent=2)
-    os.replace(tmp, os.path.join(out, "summary.json"))
+    os.replace(tmp, os.path.join(out, name))
     if a.archive:
         archive(dev + ref, a.archive)
-        shutil.copy2(os.path.join(out, "summary.json"), a.archive)
-    print(f"written {os.path.join(out, 'summary.json')}")
+        shutil.copy2(os.path.join(out, name), a.archive)
+    print(f"written {os.path.join(out, name)}")
     return 1 if errors else 0
+
+
+def _print_trend(out, a):
+    groups, fits = trend_report(out, a.scalings[0])
+    print(f"{a.profile} heaps by density scaling (mean +- sd over seeds):")
+    print(f"{'s':>7} {'n':>3} " + " ".join(f"{q:>26}" for q in TREND_QUANTITIES))
+    for v in sorted(groups):
+        cols = []
+        for q in TREND_QUANTITIES:
+            m, sd = stats([r[q] for r in groups[v]])
+            cols.append(f"{m:>16.4g} +- {sd:<6.2g}")
+        print(f"{v:>7g} {len(groups[v]):>3} " + " ".join(cols))
+    for q, t in fits.items():
+        print(f"{q}: slope {t['slope_per_decade']:.3g} +- {t['slope_se']:.2g} per decade of s; bias at s = "
+              f"{a.scalings[0]:g}: {t['bias_at_device']:.3g} +- {t['bias_se']:.2g} (1 se; {t['n_heaps']} heaps, "
+              f"pooled seed sd {t['sd_pooled']:.3g} on {t['sd_dof']} dof)")
+    doc = {"profile": a.profile, "device_scaling": a.scalings[0],
+           "groups": {f"{v:g}": groups[v] for v in sorted(groups)}, "trend": fits}
+    tmp = os.path.join(out, "trend.json.tmp")
+    with open(tmp, "w") as fh:
+        json.dump(doc, fh, indent=2)
+    os.replace(tmp, os.path.join(out, "trend.json"))
+    if a.archive:
+        shutil.copy2(os.path.join(out, "trend.json"), a.archive)
+    print(f"written {os.path.join(out, 'trend.json')}")
+    return 0
 
 
 if __name__ == "__main__":

@@ -38,3 +38,25 @@ def test_heap_quantities_go_through_the_specimens_rule():
     assert c["within_scatter"] is True
     far = study.compare(_rows([50.0, 48.0, 52.0], [1, 2, 3]), ref, study.QUANTITIES)
     assert far["angle_cone_fit_deg"]["within_scatter"] is False
+
+
+def test_trend_against_log_scaling_recovers_a_known_slope_and_its_error():
+    """A line of slope -2 deg per decade of s plus seed noise of sd 3: the fitted slope lies within
+    3 se of -2 in (nearly) every draw, and the stated se matches the spread of the fits."""
+    import random
+    rng = random.Random(4)
+    fits = []
+    for _ in range(200):
+        groups = {s: [{"seed": k, "a": 40.0 - 2.0 * math.log10(s) + rng.gauss(0, 3)} for k in range(n)]
+                  for s, n in ((1, 2), (30, 8), (100, 8), (3000, 8))}
+        fits.append(study.trend(groups, "a", 3000))
+    slopes = [f["slope_per_decade"] for f in fits]
+    within = sum(abs(f["slope_per_decade"] + 2.0) <= 3 * f["slope_se"] for f in fits)
+    assert within >= 195
+    mean = sum(slopes) / len(slopes)
+    spread = math.sqrt(sum((v - mean) ** 2 for v in slopes) / (len(slopes) - 1))
+    stated = sum(f["slope_se"] for f in fits) / len(fits)
+    assert abs(mean + 2.0) < 0.15 and 0.8 < spread / stated < 1.25
+    assert abs(fits[0]["bias_at_device"] - fits[0]["slope_per_decade"] * math.log10(3000)) < 1e-12
+    with pytest.raises(ValueError):
+        study.trend({1: [{"seed": 1, "a": 1.0}], 30: [{"seed": 1, "a": 2.0}]}, "a", 30)
