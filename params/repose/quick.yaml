@@ -4,14 +4,15 @@
 #     grain sizes (size_scale 1): ~1,400 grains of 4.75-19 mm;
 #   * a 10 cm wide, 10 cm high fill (5.2 Dmax wide): the heap is ~6 median grains tall, so its
 #     angle is resolved to ~2-3 degrees (see the CI in analysis.json);
-#   * density scaling x 3000 (kn / (s rho g Dmax^3) ~ 3e4, overlaps ~0.1 % of D under one weight).
+#   * density scaling x 300: smoke heaps at 3000 read the cone-fit angle 5-6 deg low, at 30-300
+#     they agree with unscaled heaps (studies/repose_scaling_study.py, docs/repose.md).
 specimen:
   truncate_below_mm: 4.75
   expected_porosity: 0.50     # the loose fill of rough spheres (measured ~0.5-0.55)
   cloud_porosity: 0.70
-  note: "repose quick: 10 cm wide fill, GSD truncated below 4.75 mm, density scaling x3000"
+  note: "repose quick: 10 cm wide fill, GSD truncated below 4.75 mm, density scaling x300"
 numerics:
-  density_scaling: 3000.0
+  density_scaling: 300.0
   dt_safety: 0.4
 equilibrium:
   unbalanced_force_max: 0.05

@@ -5,7 +5,10 @@
 #     grain sizes (size_scale 1): ~450 grains of 6.3-19 mm;
 #   * an 8 cm wide, 7 cm high fill (4.2 Dmax wide) instead of a laboratory vessel;
 #   * density scaling x 3000 (kn / (s rho g Dmax^3) ~ 3e4: overlaps under a grain's weight stay
-#     ~0.1 % of D) so that dt allows the ~1.5 s of simulated fill, lift and run-out in ~30 s.
+#     ~0.1 % of D) so that dt allows the ~1.5 s of simulated fill, lift and run-out in ~30 s. It
+#     reads the cone-fit angle 5-6 deg lower than s = 30-300 and unscaled heaps do (8 seeds per s,
+#     docs/repose.md "Density scaling"): this profile is for the contract tests, not for angles;
+#     --set numerics.density_scaling=300 (~2 x the wall time) for smoke numbers.
 # The heap is only ~5 grains tall: its angle is resolved to a few degrees (see the CI in
 # analysis.json); use quick or paper for numbers.
 specimen:
