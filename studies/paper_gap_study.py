@@ -26,6 +26,7 @@ Run (one simulation at a time by default: SCORIA_LOOP_JOBS=1; resumable, finishe
         [--results results/paper_gap/smoke]
     /usr/bin/python3 studies/paper_gap_study.py --joint [--repose-profile smoke]   # both tests, 2 rounds
         # + the pair round: round 1's best pair of changes (scoria.pairs) rerun with both at once
+    /usr/bin/python3 studies/paper_gap_study.py --joint --heaps-at 300   # the compared models, heaps at x 300
 This driver runs under any Python 3 and never imports the analysis package (it calls the CLI).
 """
 import argparse
@@ -150,6 +151,41 @@ def _rerun_both(a, folder, sets):
                       sets, SEEDS, a.profile, a.repose_profile)
 
 
+def heaps_at(a, out, results, base, scaling):
+    """The joint loop's compared models (baseline, round 1's and round 2's fixes, the pair) once
+    more, their heaps rebuilt at density scaling ``scaling`` (the specimens reused: they are
+    unloaded to the real density anyway), each compared again (history_joint_s<S>.jsonl). Needs a
+    finished ``--joint`` (its summary_joint.json names the fixes)."""
+    with open(os.path.join(out, "summary_joint.json")) as fh:
+        summary = json.load(fh)
+    runs = os.path.join(out, "runs_joint")
+    models = [("baseline", [], None), ("fixed", summary["fix"], runs),
+              ("fixed2", summary["fix2"], os.path.join(runs, "round2"))]
+    if summary.get("pair"):
+        models.append(("pair", summary["pair"], os.path.join(runs, "pair")))
+    meas = measurement_variants(out)[summary["fix_from"]]
+    only = f"porosity,{summary['fix_from']},angle_of_repose_deg"
+    tag_s = f"s{scaling:g}"
+    hist = os.path.join(out, f"history_joint_{tag_s}.jsonl")
+    if os.path.exists(hist):
+        os.remove(hist)                       # rebuilt from the compares below
+    text, compares = {}, []
+    for name, sets, folder in models:
+        tag = "+".join(sets)
+        spec = base if folder is None else [os.path.join(folder, f"fixed-{tag}-seed{s}") for s in SEEDS]
+        args = [x for v in sets + [f"numerics.density_scaling={scaling:g}"] for x in ("--set", v)]
+        heaps = pool([(os.path.join(runs, f"heaps_{tag_s}", f"{name}-seed{s}"), ["--seed", str(s)] + args)
+                      for s in SEEDS], a.repose_profile, progress=True, command="repose")
+        c = f"compare_joint_{name}_{tag_s}"
+        text[c] = scoria("compare", meas, "--only", only, *spec, *heaps, "--out", os.path.join(out, c),
+                         "--history", hist)
+        compares.append(c)
+    text[f"history_joint_{tag_s}"] = scoria("history", hist, "--figure",
+                                            os.path.join(out, f"history_joint_{tag_s}.png"))
+    _publish(out, results, [f"history_joint_{tag_s}.jsonl", f"history_joint_{tag_s}.png"], compares, text,
+             f"loop_output_joint_{tag_s}.txt")
+
+
 def joint(a, out, results, base):
     """The cross-test diagnosis: specimens on ``a.profile``, heaps on ``a.repose_profile``."""
     runs = os.path.join(out, "runs_joint")
@@ -260,6 +296,9 @@ def main(argv=None):
     ap.add_argument("--joint", action="store_true",
                     help="the cross-test diagnosis (specimen n, N_c and the heap's angle; JOINT) instead")
     ap.add_argument("--repose-profile", default="smoke", help="the heaps' profile with --joint")
+    ap.add_argument("--heaps-at", type=float, default=None, metavar="S",
+                    help="with --joint, after it: the compared models once more with their heaps at density "
+                         "scaling S (docs/repose.md 'Density scaling')")
     ap.add_argument("--out", default=None, help="work folder (default runs/paper_gap_<profile>)")
     ap.add_argument("--results", default=None, help="results copied here (default results/paper_gap/<profile>)")
     a = ap.parse_args(argv)
@@ -270,8 +309,10 @@ def main(argv=None):
     base = pool([(os.path.join(runs, f"baseline-sample1-seed{s}"), ["--seed", str(s)]) for s in SEEDS],
                 a.profile, progress=True)
     if a.joint:
-        return joint(a, out, os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap",
-                                                                     f"{a.profile}_joint")), base)
+        results = os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap", f"{a.profile}_joint"))
+        if a.heaps_at is not None:
+            return heaps_at(a, out, results, base, a.heaps_at)
+        return joint(a, out, results, base)
     meas = measurement_variants(out)
     scoria("diagnose", PAPER, "--only", ONLY, "--baseline", *base, "--plan", os.path.join(out, "plan"),
            "--plan-name", "paper_gap", *candidate_args(CANDIDATES))
