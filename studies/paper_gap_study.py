@@ -303,6 +303,13 @@ def main(argv=None):
     ap.add_argument("--results", default=None, help="results copied here (default results/paper_gap/<profile>)")
     a = ap.parse_args(argv)
     out = os.path.abspath(a.out or os.path.join(ROOT, "runs", f"paper_gap_{a.profile}"))
+    if a.heaps_at is not None:               # before any run: it rebuilds a finished --joint's heaps
+        if not a.joint:
+            ap.error("--heaps-at: only with --joint")
+        if not 1.0 <= a.heaps_at <= 1.0e6:
+            ap.error(f"--heaps-at {a.heaps_at:g}: a density scaling in [1, 1e6]")
+        if not os.path.isfile(os.path.join(out, "summary_joint.json")):
+            ap.error(f"--heaps-at: {os.path.join(out, 'summary_joint.json')} missing (run --joint first)")
     results = os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap", a.profile))
     runs = os.path.join(out, "runs")
     os.makedirs(runs, exist_ok=True)
