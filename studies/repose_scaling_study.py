@@ -232,7 +232,11 @@ def main(argv=None):
 
 
 def _print_trend(out, a):
-    groups, fits = trend_report(out, a.scalings[0])
+    try:
+        groups, fits = trend_report(out, a.scalings[0])
+    except ValueError as exc:
+        print(f"error: {out}: {exc}", file=sys.stderr)
+        return 2
     print(f"{a.profile} heaps by density scaling (mean +- sd over seeds):")
     print(f"{'s':>7} {'n':>3} " + " ".join(f"{q:>26}" for q in TREND_QUANTITIES))
     for v in sorted(groups):
