@@ -27,6 +27,9 @@ Run (one simulation at a time by default: SCORIA_LOOP_JOBS=1; resumable, finishe
     /usr/bin/python3 studies/paper_gap_study.py --joint [--repose-profile smoke]   # both tests, 2 rounds
         # + the pair round: round 1's best pair of changes (scoria.pairs) rerun with both at once
     /usr/bin/python3 studies/paper_gap_study.py --joint --heaps-at 300   # the compared models, heaps at x 300
+The joint plan's heaps use the repose profile's own density scaling (smoke: x 3000, which reads the
+angle 5-6 deg low, docs/repose.md "Density scaling"); --heaps-at rebuilds the compared models'
+heaps in their own folders (runs_joint/heaps_s<S>/), so no x 3000 run is reused for them.
 This driver runs under any Python 3 and never imports the analysis package (it calls the CLI).
 """
 import argparse
