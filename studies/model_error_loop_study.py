@@ -93,7 +93,7 @@ def simulate(job, profile, sample="sample1", command="specimen"):
         with open(log, "w") as fh:
             code = subprocess.call(["/usr/bin/python3", os.path.join(ROOT, "yade_scripts", "launch.py"),
                                     command, "--sample", sample, "--profile", profile, "--out", out,
-                                    *[a for x in PROFILE_SETS.get(profile, []) for a in ("--set", x)],
+                                    *set_args(PROFILE_SETS.get(profile, [])),
                                     *args], stdout=fh, stderr=subprocess.STDOUT)
     if code == 0:
         try:
@@ -144,7 +144,7 @@ def table_jobs(path, folder):
         sets = [f"{k}={v}" for k, v in row.items()
                 if k not in ("description", "sample", "profile", "seed") and v != "*"]
         jobs.append((os.path.join(folder, row["description"]),
-                     ["--seed", str(row["seed"])] + [a for s in sets for a in ("--set", s)]))
+                     ["--seed", str(row["seed"])] + set_args(sets)))
     return jobs
 
 
@@ -152,11 +152,16 @@ def both_tests(folder_of, sets, seeds, profile, repose_profile):
     """One model (``sets``: KEY=VALUE overrides) at ``seeds`` as specimens on ``profile`` and heaps
     on ``repose_profile``, each in ``folder_of(test, seed)`` (test "specimen" or "repose"):
     (specimen run folders, heap run folders)."""
-    args = [x for v in sets for x in ("--set", v)]
+    args = set_args(sets)
     spec = pool([(folder_of("specimen", s), ["--seed", str(s)] + args) for s in seeds], profile, progress=True)
     heaps = pool([(folder_of("repose", s), ["--seed", str(s)] + args) for s in seeds], repose_profile,
                  progress=True, command="repose")
     return spec, heaps
+
+
+def set_args(sets):
+    """``--set KEY=VALUE`` for each override: the launcher arguments of a list of overrides."""
+    return [a for v in sets for a in ("--set", v)]
 
 
 def candidate_args(names):

@@ -44,7 +44,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 os.environ.setdefault("SCORIA_LOOP_JOBS", "1")
 
-from model_error_loop_study import ROOT, both_tests, candidate_args, pool, scoria, table_jobs  # noqa: E402
+from model_error_loop_study import ROOT, both_tests, candidate_args, pool, scoria, set_args, table_jobs  # noqa: E402
 
 PAPER = os.path.join(ROOT, "params", "measurements", "paper.yaml")
 ONLY = "porosity,coordination_number"
@@ -147,11 +147,15 @@ def _publish(out, results, files, compares, text, log_name):
     print(f"results in {results}")
 
 
-def _rerun_both(a, folder, sets):
-    """The model with ``sets`` at every seed, both tests (FOLDER/fixed[-repose]-TAG-seedS)."""
+def _fixed_folder(folder, sets):
+    """Run folder of the model with ``sets`` per (test, seed): FOLDER/fixed[-repose]-TAG-seedS."""
     tag = "+".join(sets)
-    return both_tests(lambda test, s: os.path.join(folder, f"fixed-{'repose-' if test == 'repose' else ''}{tag}-seed{s}"),
-                      sets, SEEDS, a.profile, a.repose_profile)
+    return lambda test, s: os.path.join(folder, f"fixed-{'repose-' if test == 'repose' else ''}{tag}-seed{s}")
+
+
+def _rerun_both(a, folder, sets):
+    """The model with ``sets`` at every seed, both tests (:func:`_fixed_folder`)."""
+    return both_tests(_fixed_folder(folder, sets), sets, SEEDS, a.profile, a.repose_profile)
 
 
 def heaps_at(a, out, results, base, scaling):
@@ -174,9 +178,8 @@ def heaps_at(a, out, results, base, scaling):
         os.remove(hist)                       # rebuilt from the compares below
     text, compares = {}, []
     for name, sets, folder in models:
-        tag = "+".join(sets)
-        spec = base if folder is None else [os.path.join(folder, f"fixed-{tag}-seed{s}") for s in SEEDS]
-        args = [x for v in sets + [f"numerics.density_scaling={scaling:g}"] for x in ("--set", v)]
+        spec = base if folder is None else [_fixed_folder(folder, sets)("specimen", s) for s in SEEDS]
+        args = set_args(sets + [f"numerics.density_scaling={scaling:g}"])
         heaps = pool([(os.path.join(runs, f"heaps_{tag_s}", f"{name}-seed{s}"), ["--seed", str(s)] + args)
                       for s in SEEDS], a.repose_profile, progress=True, command="repose")
         c = f"compare_joint_{name}_{tag_s}"
@@ -228,7 +231,7 @@ def joint(a, out, results, base):
     matched = [n for n in NC_DEFINITIONS if diag[f"joint_{n}"]["verdict"] == "match"]
     fix_from = matched[0] if matched else NC_DEFINITIONS[-1]
     sets = _fix_sets(diag[f"joint_{fix_from}"]["candidates"][0])
-    setargs = [x for v in sets for x in ("--set", v)]
+    setargs = set_args(sets)
     fixed, fixed_heaps = _rerun_both(a, runs, sets)
     hist = os.path.join(out, "history_joint.jsonl")
     if os.path.exists(hist):
@@ -345,7 +348,7 @@ def main(argv=None):
     top = diag[fix_from]["candidates"][0]
     sets = _fix_sets(top)
     fixed = pool([(os.path.join(runs, f"fixed-{'+'.join(sets)}-seed{s}"),
-                   ["--seed", str(s)] + [x for v in sets for x in ("--set", v)]) for s in SEEDS],
+                   ["--seed", str(s)] + set_args(sets)) for s in SEEDS],
                  a.profile, progress=True)
     # before and after, on the reading of N_c the fix came from (the same measurements both times)
     only = f"porosity,{fix_from}"

@@ -58,7 +58,7 @@ def fit_pair(a, b, m0, meas, sigma, bounds=None, points=PAIR_GRID_POINTS):
     """Additive fit of two single-candidate results ``a`` and ``b`` of
     :func:`scoria.diagnose.diagnose_arrays` (each with its ``model`` and ``mode``); ``m0`` the
     baseline mean (J). Returns the pair's dict (module doc)."""
-    from .diagnose import _chi2_terms, p_value, search_grid
+    from .diagnose import P_ACCEPT, _chi2_terms, p_value, search_grid
     bounds = bounds or {}
     grids, lo, hi, var = [], [], [], []
     for r in (a, b):
@@ -89,15 +89,10 @@ def fit_pair(a, b, m0, meas, sigma, bounds=None, points=PAIR_GRID_POINTS):
             "strengths": [float(grids[0][i]), float(grids[1][k])],
             "interval": intervals, "interval_95": intervals95, "at_edge_95": edge95,
             "chi2": chi2, "dof": J - 2, "chi2_per_dof": chi2 / (J - 2), "p_value": p,
-            "acceptable": bool(p >= _p_accept()),
+            "acceptable": bool(p >= P_ACCEPT),
             "best_single_chi2": float(min(a["chi2"], b["chi2"])),
             "prediction": pred[i, k], "prediction_var": v[i, k],
             "terms": _chi2_terms(pred[i, k], v[i, k], meas, sigma)}
-
-
-def _p_accept():
-    from .diagnose import P_ACCEPT
-    return P_ACCEPT
 
 
 def fit_pairs(results, m0, meas, sigma, bounds=None):
