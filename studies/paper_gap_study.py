@@ -27,6 +27,7 @@ Run (one simulation at a time by default: SCORIA_LOOP_JOBS=1; resumable, finishe
     /usr/bin/python3 studies/paper_gap_study.py --joint [--repose-profile smoke]   # both tests, 2 rounds
         # + the pair round: round 1's best pair of changes (scoria.pairs) rerun with both at once
     /usr/bin/python3 studies/paper_gap_study.py --joint --heaps-at 300   # the compared models, heaps at x 300
+        [--next-round]                    # then round 3 on the pair model, heaps at x 300 (ROUND3)
 The joint plan's heaps use the repose profile's own density scaling (smoke: x 3000, which reads the
 angle 5-6 deg low, docs/repose.md "Density scaling"); --heaps-at rebuilds the compared models'
 heaps in their own folders (runs_joint/heaps_s<S>/), so no x 3000 run is reused for them.
@@ -91,6 +92,11 @@ JOINT_PLAN_SEEDS = "1,2"
 #: heap's angle without undoing the specimen's fit (measured in round 1's plan: the local
 #: damping moves the smoke heap's angle by -12 / +21 deg at 0.05 / 0.5, mu_r and PFC's radius less).
 ROUND2 = ["numerics.damping=0.05,0.1", "rolling_resistance.mu_r=0.3,0.45", "rolling_resistance.radius=pfc_effective"]
+#: Round 3 (``--heaps-at S --next-round``): the pair model (fill 0.28, mu_r 0; its heaps at S give
+#: the measured angle) is the baseline, and what is left is the specimen's N_c (3.35 against 3.83).
+#: What could raise it: a lower fill friction (the specimen alone wanted ~0.15-0.18), a little
+#: rolling resistance back (the angle's other lever), the damping (the fill's and the heap's).
+ROUND3 = ["preparation.fill_mu_f=0.15,0.22", "rolling_resistance.mu_r=0.1,0.2", "numerics.damping=0.1,0.3"]
 
 
 def measurement_variants(out):
@@ -158,6 +164,62 @@ def _rerun_both(a, folder, sets):
     return both_tests(_fixed_folder(folder, sets), sets, SEEDS, a.profile, a.repose_profile)
 
 
+def _on_model(jobs, sets):
+    """Plan jobs on a model with ``sets``: each job's own ``--set`` keys win (a candidate may
+    change a key of the model, e.g. the fill friction), the model's others are appended."""
+    out = []
+    for folder, args in jobs:
+        own = {args[k + 1].split("=", 1)[0] for k in range(len(args) - 1) if args[k] == "--set"}
+        out.append((folder, list(args) + set_args([x for x in sets if x.split("=", 1)[0] not in own])))
+    return out
+
+
+def _merged(sets, more):
+    """``sets`` with ``more`` (KEY=VALUE lists) applied: a key of ``more`` replaces the same key."""
+    keys = {x.split("=", 1)[0] for x in more}
+    return [x for x in sets if x.split("=", 1)[0] not in keys] + list(more)
+
+
+def next_round(a, out, runs, meas, only, model, spec, heaps, scaling, hist, text):
+    """Round 3 on the pair model (sets ``model``; its specimens ``spec``, heaps ``heaps`` at
+    ``scaling``): plan :data:`ROUND3` (specimens as they are, heaps at ``scaling``), diagnose,
+    rerun the best candidate at every seed and compare it into ``hist``. Returns what the summary
+    records and the names of the files and compare folders to publish."""
+    tag_s = f"s{scaling:g}"
+    r3, plan = os.path.join(runs, f"round3_{tag_s}"), os.path.join(out, f"plan_joint3_{tag_s}")
+    scoria("diagnose", meas, "--only", only, "--baseline", *spec, *heaps, "--plan", plan,
+           "--plan-name", "paper_gap_joint3", "--seeds", JOINT_PLAN_SEEDS, *candidate_args(ROUND3))
+    heap_sets = model + [f"numerics.density_scaling={scaling:g}"]
+    spec3 = pool(_on_model(table_jobs(os.path.join(plan, "paper_gap_joint3_specimen.table"),
+                                      os.path.join(r3, "specimen")), model), a.profile, progress=True)
+    rep3 = pool(_on_model(table_jobs(os.path.join(plan, "paper_gap_joint3_repose.table"),
+                                     os.path.join(r3, "repose")), heap_sets),
+                a.repose_profile, progress=True, command="repose")
+    dj = f"diagnosis_joint3_{tag_s}.json"
+    text[f"diagnose_joint3_{tag_s}"] = scoria("diagnose", meas, "--only", only, "--baseline", *spec, *heaps,
+                                              "--runs", *spec3, *rep3, "--out", os.path.join(out, dj),
+                                              *candidate_args(ROUND3))
+    with open(os.path.join(out, dj)) as fh:
+        diag = json.load(fh)
+    # the loop's rule as in rounds 1 and 2: the best candidate is applied (a match or not, marked so)
+    sets3 = _merged(model, _fix_sets(diag["candidates"][0]))
+    fixed = _fixed_folder(r3, sets3)
+    spec_f = pool([(fixed("specimen", s), ["--seed", str(s)] + set_args(sets3)) for s in SEEDS], a.profile,
+                  progress=True)
+    heaps_f = pool([(os.path.join(runs, f"heaps_{tag_s}", f"fixed3-seed{s}"),
+                     ["--seed", str(s)] + set_args(sets3 + [f"numerics.density_scaling={scaling:g}"]))
+                    for s in SEEDS], a.repose_profile, progress=True, command="repose")
+    c = f"compare_joint_fixed3_{tag_s}"
+    text[c] = scoria("compare", meas, "--only", only, *spec_f, *heaps_f, "--out", os.path.join(out, c),
+                     "--history", hist)
+    record = {"round3_candidates": ROUND3, "baseline": model, "fix3": sets3, "fix3_verdict": diag["verdict"],
+              "pair_verdict": diag.get("pair_verdict"), "ranking": _summary_of({"joint3": diag})["joint3"]["ranking"],
+              "n_simulations": {"specimens": len(spec3) + len(spec_f), "heaps": len(rep3) + len(heaps_f)}}
+    files = [dj, os.path.join(os.path.basename(plan), "paper_gap_joint3_specimen.table"),
+             os.path.join(os.path.basename(plan), "paper_gap_joint3_repose.table")]
+    return record, files, [c]
+
+
 def heaps_at(a, out, results, base, scaling):
     """The joint loop's compared models (baseline, round 1's and round 2's fixes, the pair) once
     more, their heaps rebuilt at density scaling ``scaling`` (the specimens reused: they are
@@ -186,10 +248,20 @@ def heaps_at(a, out, results, base, scaling):
         text[c] = scoria("compare", meas, "--only", only, *spec, *heaps, "--out", os.path.join(out, c),
                          "--history", hist)
         compares.append(c)
+    files = [f"history_joint_{tag_s}.jsonl", f"history_joint_{tag_s}.png"]
+    if a.next_round:
+        if name != "pair":
+            raise SystemExit("--next-round: the joint study found no pair to start round 3 from")
+        record, more, more_c = next_round(a, out, runs, meas, only, sets, spec, heaps, scaling, hist, text)
+        compares += more_c
+        files += more + [f"summary_joint3_{tag_s}.json"]
+        with open(os.path.join(out, f"summary_joint3_{tag_s}.json"), "w") as fh:
+            json.dump(dict(record, profile=a.profile, repose_profile=a.repose_profile, heaps_at=scaling,
+                           seeds=list(SEEDS), plan_seeds=JOINT_PLAN_SEEDS, fix_from=summary["fix_from"]),
+                      fh, indent=2)
     text[f"history_joint_{tag_s}"] = scoria("history", hist, "--figure",
                                             os.path.join(out, f"history_joint_{tag_s}.png"))
-    _publish(out, results, [f"history_joint_{tag_s}.jsonl", f"history_joint_{tag_s}.png"], compares, text,
-             f"loop_output_joint_{tag_s}.txt")
+    _publish(out, results, files, compares, text, f"loop_output_joint_{tag_s}.txt")
 
 
 def joint(a, out, results, base):
@@ -305,10 +377,14 @@ def main(argv=None):
     ap.add_argument("--heaps-at", type=float, default=None, metavar="S",
                     help="with --joint, after it: the compared models once more with their heaps at density "
                          "scaling S (docs/repose.md 'Density scaling')")
+    ap.add_argument("--next-round", action="store_true",
+                    help="with --heaps-at: then round 3 on the pair model at that scaling (ROUND3)")
     ap.add_argument("--out", default=None, help="work folder (default runs/paper_gap_<profile>)")
     ap.add_argument("--results", default=None, help="results copied here (default results/paper_gap/<profile>)")
     a = ap.parse_args(argv)
     out = os.path.abspath(a.out or os.path.join(ROOT, "runs", f"paper_gap_{a.profile}"))
+    if a.next_round and a.heaps_at is None:
+        ap.error("--next-round: only with --heaps-at S")
     if a.heaps_at is not None:               # before any run: it rebuilds a finished --joint's heaps
         if not a.joint:
             ap.error("--heaps-at: only with --joint")
