@@ -13,7 +13,7 @@ Run (one simulation per core by default: -j 1 beside another job; finished runs 
 killed study resumes):
     /usr/bin/python3 studies/loop_profile_study.py --profile smoke --seeds 12 \
         [--effects cohesion twisting_resistance wall_friction] [--strength wall_friction=0.35] \
-        [--out runs/studies/loop_profile_smoke] [--results results/loop_profile_smoke] [-j 2]
+        [--out runs/studies/loop_profile_smoke] [--results results/loop_profile_smoke/seeds12] [-j 2]
 Writes OUT/runs/<effect>-seedS/ and, into --results, fingerprints.json and fingerprints.md.
 """
 import argparse
@@ -79,7 +79,7 @@ def main(argv=None):
     ap.add_argument("--effects", nargs="+", default=list(DEFAULT_EFFECTS))
     ap.add_argument("--strength", action="append", default=[], metavar="EFFECT=VALUE")
     ap.add_argument("--out", default=None, help="work folder (default runs/studies/loop_profile_<profile>)")
-    ap.add_argument("--results", default=None, help="fingerprints copied here (default results/loop_profile_<profile>)")
+    ap.add_argument("--results", default=None, help="fingerprints written here (default results/loop_profile_<profile>/seeds<N>)")
     ap.add_argument("-j", "--jobs", type=int, default=1, help="simulations at once (one core each)")
     a = ap.parse_args(argv)
     if not 2 <= a.seeds <= 200:
@@ -87,7 +87,8 @@ def main(argv=None):
     with open(LIBRARY) as fh:
         strengths = mid_strengths(json.load(fh), a.effects, parse_strengths(a.strength))
     out = os.path.abspath(a.out or os.path.join(loop.ROOT, "runs", "studies", f"loop_profile_{a.profile}"))
-    results = os.path.abspath(a.results or os.path.join(loop.ROOT, "results", f"loop_profile_{a.profile}"))
+    results = os.path.abspath(a.results or os.path.join(loop.ROOT, "results", f"loop_profile_{a.profile}",
+                                                        f"seeds{a.seeds}"))
     loop.JOBS = a.jobs
     seeds = range(1, a.seeds + 1)
     t0 = time.time()
@@ -100,10 +101,10 @@ def main(argv=None):
                             ["--seed", str(s), "--effect", e, "--set", f"{e}.{param}={v:g}"]) for s in seeds],
                           a.profile, progress=True)
     os.makedirs(results, exist_ok=True)
+    # the default candidates (the library effects the baseline lacks) group the runs by effect;
+    # each group's strength is read from its runs
     res = subprocess.run([sys.executable, os.path.join(HERE, "fingerprint_study.py"), "--baseline", *base,
-                          "--runs", *plan, *[x for e, (p, v) in strengths.items()
-                                             for x in ("--candidate", f"{e}.{p}={v:g}")],
-                          "--json", os.path.join(results, "fingerprints.json")],
+                          "--runs", *plan, "--json", os.path.join(results, "fingerprints.json")],
                          capture_output=True, text=True)
     if res.returncode:
         raise SystemExit(f"fingerprint_study failed:\n{res.stderr[-2000:]}")
