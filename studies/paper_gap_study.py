@@ -249,9 +249,7 @@ def heaps_at(a, out, results, base, scaling):
                          "--history", hist)
         compares.append(c)
     files = [f"history_joint_{tag_s}.jsonl", f"history_joint_{tag_s}.png"]
-    if a.next_round:
-        if name != "pair":
-            raise SystemExit("--next-round: the joint study found no pair to start round 3 from")
+    if a.next_round:                          # main() checked that the last model is the pair
         record, more, more_c = next_round(a, out, runs, meas, only, sets, spec, heaps, scaling, hist, text)
         compares += more_c
         files += more + [f"summary_joint3_{tag_s}.json"]
@@ -392,6 +390,10 @@ def main(argv=None):
             ap.error(f"--heaps-at {a.heaps_at:g}: a density scaling in [1, 1e6]")
         if not os.path.isfile(os.path.join(out, "summary_joint.json")):
             ap.error(f"--heaps-at: {os.path.join(out, 'summary_joint.json')} missing (run --joint first)")
+        with open(os.path.join(out, "summary_joint.json")) as fh:
+            if a.next_round and not json.load(fh).get("pair"):
+                ap.error(f"--next-round: {os.path.join(out, 'summary_joint.json')} names no pair to start "
+                         "round 3 from (the joint study's pair round found none)")
     results = os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap", a.profile))
     runs = os.path.join(out, "runs")
     os.makedirs(runs, exist_ok=True)
