@@ -61,7 +61,7 @@ def with_base(args, base_off):
     """Job arguments plus ``--no-effect E`` for every baseline-off effect E the job does not set
     (``--no-effect`` is applied after ``--set`` by the launcher, so it must be left out when a
     job adds that effect, e.g. a rolling-resistance plan run on the bare baseline)."""
-    sets = [args[k + 1] for k in range(len(args) - 1) if args[k] == "--set"]
+    sets = sets_of(args)
     return list(args) + [a for e in base_off if not any(x.startswith(e + ".") for x in sets)
                          for a in ("--no-effect", e)]
 
@@ -162,6 +162,11 @@ def both_tests(folder_of, sets, seeds, profile, repose_profile):
 def set_args(sets):
     """``--set KEY=VALUE`` for each override: the launcher arguments of a list of overrides."""
     return [a for v in sets for a in ("--set", v)]
+
+
+def sets_of(args):
+    """The KEY=VALUE overrides of launcher arguments: the inverse of :func:`set_args`."""
+    return [args[k + 1] for k in range(len(args) - 1) if args[k] == "--set"]
 
 
 def candidate_args(names):

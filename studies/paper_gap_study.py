@@ -45,7 +45,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 os.environ.setdefault("SCORIA_LOOP_JOBS", "1")
 
-from model_error_loop_study import ROOT, both_tests, candidate_args, pool, scoria, set_args, table_jobs  # noqa: E402
+from model_error_loop_study import ROOT, both_tests, candidate_args, pool, scoria, set_args, sets_of, table_jobs  # noqa: E402
 
 PAPER = os.path.join(ROOT, "params", "measurements", "paper.yaml")
 ONLY = "porosity,coordination_number"
@@ -169,7 +169,7 @@ def _on_model(jobs, sets):
     change a key of the model, e.g. the fill friction), the model's others are appended."""
     out = []
     for folder, args in jobs:
-        own = {args[k + 1].split("=", 1)[0] for k in range(len(args) - 1) if args[k] == "--set"}
+        own = {x.split("=", 1)[0] for x in sets_of(args)}
         out.append((folder, list(args) + set_args([x for x in sets if x.split("=", 1)[0] not in own])))
     return out
 
@@ -178,6 +178,20 @@ def _merged(sets, more):
     """``sets`` with ``more`` (KEY=VALUE lists) applied: a key of ``more`` replaces the same key."""
     keys = {x.split("=", 1)[0] for x in more}
     return [x for x in sets if x.split("=", 1)[0] not in keys] + list(more)
+
+
+def _at_scaling(sets, scaling):
+    """``sets`` plus the heaps' density scaling ``scaling`` (the specimens take no such override:
+    they are unloaded to the real density anyway)."""
+    return list(sets) + [f"numerics.density_scaling={scaling:g}"]
+
+
+def _heaps_at_scaling(a, runs, name, sets, scaling):
+    """The heaps of the model ``sets`` at seeds SEEDS, rebuilt at density scaling ``scaling`` in
+    RUNS/heaps_s<S>/NAME-seedS (their own folders: no heap of another scaling is reused)."""
+    return pool([(os.path.join(runs, f"heaps_s{scaling:g}", f"{name}-seed{s}"),
+                  ["--seed", str(s)] + set_args(_at_scaling(sets, scaling))) for s in SEEDS],
+                a.repose_profile, progress=True, command="repose")
 
 
 def next_round(a, out, runs, meas, only, model, spec, heaps, scaling, hist, text):
@@ -189,11 +203,10 @@ def next_round(a, out, runs, meas, only, model, spec, heaps, scaling, hist, text
     r3, plan = os.path.join(runs, f"round3_{tag_s}"), os.path.join(out, f"plan_joint3_{tag_s}")
     scoria("diagnose", meas, "--only", only, "--baseline", *spec, *heaps, "--plan", plan,
            "--plan-name", "paper_gap_joint3", "--seeds", JOINT_PLAN_SEEDS, *candidate_args(ROUND3))
-    heap_sets = model + [f"numerics.density_scaling={scaling:g}"]
     spec3 = pool(_on_model(table_jobs(os.path.join(plan, "paper_gap_joint3_specimen.table"),
                                       os.path.join(r3, "specimen")), model), a.profile, progress=True)
     rep3 = pool(_on_model(table_jobs(os.path.join(plan, "paper_gap_joint3_repose.table"),
-                                     os.path.join(r3, "repose")), heap_sets),
+                                     os.path.join(r3, "repose")), _at_scaling(model, scaling)),
                 a.repose_profile, progress=True, command="repose")
     dj = f"diagnosis_joint3_{tag_s}.json"
     text[f"diagnose_joint3_{tag_s}"] = scoria("diagnose", meas, "--only", only, "--baseline", *spec, *heaps,
@@ -206,9 +219,7 @@ def next_round(a, out, runs, meas, only, model, spec, heaps, scaling, hist, text
     fixed = _fixed_folder(r3, sets3)
     spec_f = pool([(fixed("specimen", s), ["--seed", str(s)] + set_args(sets3)) for s in SEEDS], a.profile,
                   progress=True)
-    heaps_f = pool([(os.path.join(runs, f"heaps_{tag_s}", f"fixed3-seed{s}"),
-                     ["--seed", str(s)] + set_args(sets3 + [f"numerics.density_scaling={scaling:g}"]))
-                    for s in SEEDS], a.repose_profile, progress=True, command="repose")
+    heaps_f = _heaps_at_scaling(a, runs, "fixed3", sets3, scaling)
     c = f"compare_joint_fixed3_{tag_s}"
     text[c] = scoria("compare", meas, "--only", only, *spec_f, *heaps_f, "--out", os.path.join(out, c),
                      "--history", hist)
@@ -241,9 +252,7 @@ def heaps_at(a, out, results, base, scaling):
     text, compares = {}, []
     for name, sets, folder in models:
         spec = base if folder is None else [_fixed_folder(folder, sets)("specimen", s) for s in SEEDS]
-        args = set_args(sets + [f"numerics.density_scaling={scaling:g}"])
-        heaps = pool([(os.path.join(runs, f"heaps_{tag_s}", f"{name}-seed{s}"), ["--seed", str(s)] + args)
-                      for s in SEEDS], a.repose_profile, progress=True, command="repose")
+        heaps = _heaps_at_scaling(a, runs, name, sets, scaling)
         c = f"compare_joint_{name}_{tag_s}"
         text[c] = scoria("compare", meas, "--only", only, *spec, *heaps, "--out", os.path.join(out, c),
                          "--history", hist)
