@@ -63,6 +63,12 @@ def test_smoke_specimen(smoke_specimen, sample):
         nm = meta["params"]["numerics"]
         assert f"dt = {nm['final_dt_safety']:g} PWaveTimeStep" in ts["final_stage"]
         assert ts["dt"] < ts["dt_deposit"] / (ts["density_scaling"] ** 0.5) * 1.001
+        # every step is accounted to its stage, in the order they ran (the paper build's benchmark)
+        stages = meta["performance"]["stages"]
+        assert list(stages) == ["specimen deposit", "specimen unload", "specimen at real density"]
+        assert sum(v["steps"] for v in stages.values()) == meta["steps"]
+        assert stages["specimen deposit"]["steps"] == ts["deposit_steps"]
+        assert all(v["wall_s"] > 0 and v["particle_steps_per_s"] > 0 for v in stages.values())
     # every sphere inside the box (walls may be indented by the contact overlap, < 1 % of r)
     lo, hi = np.array(meta["box"]["min"]), np.array(meta["box"]["max"])
     assert np.all(x - r[:, None] >= lo - 0.01 * r[:, None])
@@ -228,6 +234,8 @@ def test_checkpoint_resume_after_kill(tmp_path):
     run = packing.read_run(str(out))
     assert resumed_at > 0 and run["meta"]["steps"] > resumed_at
     assert run["meta"]["equilibrium"]["met"] is True
+    # the stage records survive the kill with the checkpoint: the steps of both sessions add up
+    assert sum(v["steps"] for v in run["meta"]["performance"]["stages"].values()) == run["meta"]["steps"]
     assert not (out / ".checkpoint").exists(), "checkpoint removed by the atomic export"
     # the same command again: a no-op that leaves the export untouched
     stamp = (out / "meta.yaml").stat().st_mtime_ns

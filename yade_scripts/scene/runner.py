@@ -6,7 +6,9 @@ frequent on a 90,000-sphere scene and a Ctrl-C is answered within seconds), the 
 rate, a progress line at least every ``run.progress_interval_s`` s of wall time, a checkpoint
 every ``run.checkpoint_interval_s`` s (0 = never; scene/checkpoint.py writes it) and the wall
 time carried in the checkpointed ``state["wall_time"]`` (s), so that a resumed run reports the
-wall time of all its sessions. What a stage does between chunks (the equilibrium criterion, a
+wall time of all its sessions, and per stage label the steps and wall time it took
+(``state["stages"]``, also checkpointed: meta.yaml ``performance.stages``, the per-stage record a
+paper-scale build's benchmark reads). What a stage does between chunks (the equilibrium criterion, a
 density halving, the cylinder's height) stays with the stage. Inside yade.
 
 Example (inside yade)
@@ -63,12 +65,19 @@ class StageRunner:
             t0, i0 = time.time(), O.iter
             O.run(chunk, True)
             elapsed = time.time() - t0
+            self._account(O.iter - i0, elapsed)
             if elapsed > 0:
                 rate = (O.iter - i0) / elapsed
                 self.rate = rate if self.rate is None else 0.7 * self.rate + 0.3 * rate
             if O.iter < target:
                 self.progress_if_due(progress)
         self.update_wall_time()
+
+    def _account(self, steps, wall_s):
+        """Add a chunk to this stage's record ``state["stages"][label]`` (steps, wall s)."""
+        rec = self.state.setdefault("stages", {}).setdefault(self.label, {"steps": 0, "wall_s": 0.0})
+        rec["steps"] += int(steps)
+        rec["wall_s"] += float(wall_s)
 
     def update_wall_time(self):
         """``state["wall_time"]`` = wall time of this run so far, earlier sessions included (s)."""

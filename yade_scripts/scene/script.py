@@ -69,9 +69,25 @@ def common_meta(params, spec, state, equilibrium, domain, box, n_spheres):
                             dt_rotational_bound=float(rotational_dt_bound(params))),
         "scaling": P.describe_scaling(params),
         "performance": {"particle_steps_per_s": float(n_spheres * O.iter / loop_time),
-                        "steps": int(O.iter), "run_wall_time": float(wall_time)},
+                        "steps": int(O.iter), "run_wall_time": float(wall_time),
+                        "stages": stage_performance(state, n_spheres)},
         "preparation": preparation_meta(params, state),
     }
+
+
+def stage_performance(state, n_spheres):
+    """meta.yaml ``performance.stages``: per stage label (in the order the stages ran) its steps,
+    wall time (s, every session's chunks of ``O.run``, Python between chunks excluded) and
+    particle-steps per s.
+
+    >>> stage_performance({"stages": {"specimen deposit": {"steps": 100, "wall_s": 2.0}}}, 50)
+    {'specimen deposit': {'steps': 100, 'wall_s': 2.0, 'particle_steps_per_s': 2500.0}}
+    >>> stage_performance({}, 50)
+    {}
+    """
+    return {k: {"steps": int(v["steps"]), "wall_s": float(v["wall_s"]),
+                "particle_steps_per_s": float(n_spheres * v["steps"] / v["wall_s"]) if v["wall_s"] > 0 else None}
+            for k, v in state.get("stages", {}).items()}
 
 
 def preparation_meta(params, state):
