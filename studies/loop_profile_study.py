@@ -12,13 +12,16 @@ With ``--heaps-at S`` every group also builds a heap per seed (params/repose/<pr
 density scaling S) and the fingerprint study runs on the heaps too (angle, height, base
 diameter): an effect the specimen does not load (wall friction: the floor under a run-out;
 twisting resistance: grains spinning as they roll down) may show there. The two tests' chi2 add
-up to the combined test a joint diagnosis makes (``combined.json``).
+up to the combined test a joint diagnosis makes (``combined.json``). ``--specimen-set KEY=VALUE``
+changes every specimen of the study (e.g. the unscaled deposit, whose wall friction is not reset
+by the device's unloading); give such a study its own ``--out`` and ``--results``.
 
 Run (one simulation per core by default: -j 1 beside another job; finished runs reused, so a
 killed study resumes):
     /usr/bin/python3 studies/loop_profile_study.py --profile smoke --seeds 12 \
         [--effects cohesion twisting_resistance wall_friction] [--strength wall_friction=0.35] \
-        [--heaps-at 300] [--out runs/studies/loop_profile_smoke] [--results results/loop_profile_smoke/seeds12] [-j 2]
+        [--heaps-at 300] [--specimen-set numerics.density_scaling=1] [-j 2]
+        [--out runs/studies/loop_profile_smoke] [--results results/loop_profile_smoke/seeds12]
 Writes OUT/runs/<effect>-seedS/ (heaps: OUT/runs/<effect>-repose-s<S>-seedS/) and, into --results,
 fingerprints.json and fingerprints.md (with heaps also fingerprints_heaps.json and combined.json).
 """
@@ -123,12 +126,18 @@ def main(argv=None):
     ap.add_argument("--strength", action="append", default=[], metavar="EFFECT=VALUE")
     ap.add_argument("--heaps-at", type=float, default=None, metavar="S",
                     help="also a heap per seed at density scaling S (repose profile of the same name)")
+    ap.add_argument("--specimen-set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a params override of every specimen (not the heaps); needs its own --out")
     ap.add_argument("--out", default=None, help="work folder (default runs/studies/loop_profile_<profile>)")
     ap.add_argument("--results", default=None, help="fingerprints written here (default results/loop_profile_<profile>/seeds<N>)")
     ap.add_argument("-j", "--jobs", type=int, default=1, help="simulations at once (one core each)")
     a = ap.parse_args(argv)
     if not 2 <= a.seeds <= 200:
         ap.error(f"--seeds {a.seeds}: between 2 and 200")
+    if a.specimen_set and not (a.out and a.results):
+        ap.error("--specimen-set: give the study its own --out and --results (the runs differ from the default study's)")
+    if any("=" not in t or t.startswith("=") for t in a.specimen_set):
+        ap.error(f"--specimen-set {[t for t in a.specimen_set if '=' not in t or t.startswith('=')][0]!r}: give KEY=VALUE")
     if a.heaps_at is not None and not a.heaps_at >= 1:
         ap.error(f"--heaps-at {a.heaps_at:g}: a density scaling is >= 1 (1 = unscaled)")
     with open(LIBRARY) as fh:
@@ -142,7 +151,7 @@ def main(argv=None):
     runs = os.path.join(out, "runs")
     groups = [("baseline", [])] + [(f"{e}-{v:g}", ["--effect", e, "--set", f"{e}.{param}={v:g}"])
                                    for e, (param, v) in strengths.items()]
-    tests = [("specimen", "", [])]
+    tests = [("specimen", "", loop.set_args(a.specimen_set))]
     if a.heaps_at is not None:
         tests.append(("repose", f"-repose-s{a.heaps_at:g}", ["--set", f"numerics.density_scaling={a.heaps_at:g}"]))
     tables, text, n_sims = {}, "", 0

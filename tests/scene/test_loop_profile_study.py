@@ -45,5 +45,19 @@ def test_bad_strengths_are_refused_in_one_line_before_any_run(tmp_path, effects,
     assert not (tmp_path / "w").exists() and not (tmp_path / "r").exists()
 
 
+@pytest.mark.parametrize("extra, words", [
+    (["--specimen-set", "numerics.density_scaling=1"], "its own --out and --results"),
+    (["--specimen-set", "numerics.density_scaling", "--out", "o", "--results", "r"], "KEY=VALUE"),
+    (["--heaps-at", "0.5"], "density scaling is >= 1"),
+])
+def test_bad_study_options_are_refused_before_any_run(tmp_path, monkeypatch, capsys, extra, words):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exc:
+        study.main(extra)
+    assert exc.value.code == 2
+    assert words in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_docstring_examples():
     assert doctest.testmod(study).failed == 0
