@@ -28,6 +28,8 @@ Run (one simulation at a time by default: SCORIA_LOOP_JOBS=1; resumable, finishe
         # + the pair round: round 1's best pair of changes (scoria.pairs) rerun with both at once
     /usr/bin/python3 studies/paper_gap_study.py --joint --heaps-at 300   # the compared models, heaps at x 300
         [--next-round]                    # then round 3 on the pair model, heaps at x 300 (ROUND3)
+    /usr/bin/python3 studies/paper_gap_study.py --transfer --profile quick --repose-profile quick \
+        [--transfer-tests repose] [--transfer-seeds 1 2]   # the smoke fit and the paper's model, larger
 The joint plan's heaps use the repose profile's own density scaling (smoke: x 3000, which reads the
 angle 5-6 deg low, docs/repose.md "Density scaling"); --heaps-at rebuilds the compared models'
 heaps in their own folders (runs_joint/heaps_s<S>/), so no x 3000 run is reused for them.
@@ -271,6 +273,43 @@ def heaps_at(a, out, results, base, scaling):
     _publish(out, results, files, compares, text, f"loop_output_joint_{tag_s}.txt")
 
 
+def transfer(a, out, results):
+    """Does a fit made on one profile hold on another? The paper's model and the model the joint
+    loop fitted (``--transfer-from``: a committed summary_joint3_*.json, its ``fix3``) at seeds
+    ``--transfer-seeds``, in the tests ``--transfer-tests`` (specimens on ``--profile``, heaps on
+    ``--repose-profile`` at its own density scaling), each compared with the paper on the
+    observables those tests give (the N_c reading the fit came from) into
+    history_transfer.jsonl."""
+    with open(a.transfer_from) as fh:
+        fit = json.load(fh)
+    meas = measurement_variants(out)[fit["fix_from"]]
+    only = ",".join((["porosity", fit["fix_from"]] if "specimen" in a.transfer_tests else [])
+                    + (["angle_of_repose_deg"] if "repose" in a.transfer_tests else []))
+    hist = os.path.join(out, "history_transfer.jsonl")
+    if os.path.exists(hist):
+        os.remove(hist)                       # rebuilt from the compares below
+    text, compares = {}, []
+    for name, sets in (("paper_model", []), ("fit3", fit["fix3"])):
+        folder = lambda test, s, name=name: os.path.join(out, "runs_transfer", f"{name}-{test}-seed{s}")  # noqa: E731
+        runs = []
+        if "specimen" in a.transfer_tests:
+            runs += pool([(folder("specimen", s), ["--seed", str(s)] + set_args(sets)) for s in a.transfer_seeds],
+                         a.profile, progress=True)
+        if "repose" in a.transfer_tests:
+            runs += pool([(folder("repose", s), ["--seed", str(s)] + set_args(sets)) for s in a.transfer_seeds],
+                         a.repose_profile, progress=True, command="repose")
+        c = f"compare_transfer_{name}"
+        text[c] = scoria("compare", meas, "--only", only, *runs, "--out", os.path.join(out, c), "--history", hist)
+        compares.append(c)
+    text["history_transfer"] = scoria("history", hist, "--figure", os.path.join(out, "history_transfer.png"))
+    with open(os.path.join(out, "summary_transfer.json"), "w") as fh:
+        json.dump({"fit_from": os.path.relpath(a.transfer_from, ROOT), "fit": fit["fix3"], "profile": a.profile,
+                   "repose_profile": a.repose_profile, "tests": a.transfer_tests, "seeds": a.transfer_seeds,
+                   "only": only}, fh, indent=2)
+    _publish(out, results, ["history_transfer.jsonl", "history_transfer.png", "summary_transfer.json"],
+             compares, text, "loop_output_transfer.txt")
+
+
 def joint(a, out, results, base):
     """The cross-test diagnosis: specimens on ``a.profile``, heaps on ``a.repose_profile``."""
     runs = os.path.join(out, "runs_joint")
@@ -386,6 +425,12 @@ def main(argv=None):
                          "scaling S (docs/repose.md 'Density scaling')")
     ap.add_argument("--next-round", action="store_true",
                     help="with --heaps-at: then round 3 on the pair model at that scaling (ROUND3)")
+    ap.add_argument("--transfer", action="store_true",
+                    help="the paper's model and the smoke fit (--transfer-from) on --profile / --repose-profile")
+    ap.add_argument("--transfer-from", default=os.path.join(ROOT, "results", "paper_gap", "smoke_joint",
+                                                            "summary_joint3_s300.json"))
+    ap.add_argument("--transfer-tests", nargs="+", default=["specimen", "repose"], choices=["specimen", "repose"])
+    ap.add_argument("--transfer-seeds", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--out", default=None, help="work folder (default runs/paper_gap_<profile>)")
     ap.add_argument("--results", default=None, help="results copied here (default results/paper_gap/<profile>)")
     a = ap.parse_args(argv)
@@ -403,6 +448,18 @@ def main(argv=None):
             if a.next_round and not json.load(fh).get("pair"):
                 ap.error(f"--next-round: {os.path.join(out, 'summary_joint.json')} names no pair to start "
                          "round 3 from (the joint study's pair round found none)")
+    if a.transfer:                           # before the baseline below (quick: ~1.5 h per gravity specimen)
+        if a.joint or a.heaps_at is not None:
+            ap.error("--transfer: not with --joint or --heaps-at (it reruns a finished fit)")
+        try:
+            with open(a.transfer_from) as fh:
+                if "fix3" not in json.load(fh):
+                    ap.error(f"--transfer-from {a.transfer_from}: names no fix3 (a summary_joint3_*.json)")
+        except (OSError, ValueError) as exc:
+            ap.error(f"--transfer-from {a.transfer_from}: {exc}")
+        os.makedirs(out, exist_ok=True)
+        return transfer(a, out, os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap",
+                                                                         f"{a.profile}_transfer")))
     results = os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap", a.profile))
     runs = os.path.join(out, "runs")
     os.makedirs(runs, exist_ok=True)

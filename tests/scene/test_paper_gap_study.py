@@ -1,0 +1,44 @@
+"""The paper-gap study (studies/paper_gap_study.py) refuses contradictory or missing inputs in one
+line, exit 2, before any simulation and without writing anything."""
+import json
+import os
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "studies"))
+sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
+
+import paper_gap_study as study  # noqa: E402
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--next-round"], "--next-round: only with --heaps-at"),
+    (["--heaps-at", "300"], "--heaps-at: only with --joint"),
+    (["--joint", "--heaps-at", "0.5"], "a density scaling in [1, 1e6]"),
+    (["--joint", "--heaps-at", "300"], "run --joint first"),
+    (["--transfer", "--joint"], "not with --joint or --heaps-at"),
+    (["--transfer", "--transfer-from", "MISSING"], "No such file"),
+    (["--transfer", "--transfer-from", "NOFIX"], "names no fix3"),
+    (["--transfer", "--transfer-tests", "heap"], "invalid choice"),
+])
+def test_bad_options_are_refused_before_any_run(tmp_path, capsys, extra, words):
+    (tmp_path / "nofix.json").write_text(json.dumps({"fix": ["material.mu_f=0.5"]}))
+    extra = [str(tmp_path / "missing.json") if x == "MISSING" else str(tmp_path / "nofix.json") if x == "NOFIX"
+             else x for x in extra]
+    out, results = tmp_path / "w", tmp_path / "r"
+    with pytest.raises(SystemExit) as exc:
+        study.main(["--out", str(out), "--results", str(results), *extra])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert words in err[-1]
+    assert not out.exists() and not results.exists()
+
+
+def test_the_committed_smoke_fit_is_a_valid_transfer_source():
+    """The default --transfer-from is the committed round-3 summary, with the keys transfer() reads."""
+    with open(os.path.join(ROOT, "results", "paper_gap", "smoke_joint", "summary_joint3_s300.json")) as fh:
+        fit = json.load(fh)
+    assert fit["fix_from"] in study.NC_DEFINITIONS
+    assert all("=" in x for x in fit["fix3"])
