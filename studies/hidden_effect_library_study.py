@@ -60,33 +60,55 @@ def _named(runs, name):
 
 def run_case(case, out, base, plan_runs, profile, repose_profile):
     """Data, diagnosis, rerun and compare of one case: its summary row."""
-    hidden, truth = CASES[case]
     runs = os.path.join(out, "runs")
     meas = run_data_only(case, out, profile, repose_profile)
     dj = os.path.join(out, f"diagnosis_{case}.json")
     scoria("diagnose", meas, "--baseline", *base, "--runs", *plan_runs, "--out", dj, *candidate_args(CANDIDATES))
     with open(dj) as fh:
-        diag = json.load(fh)
-    top = diag["candidates"][0] if diag["candidates"] else None
-    true_value = float(hidden.split("=", 1)[1])
-    row = {"case": case, "hidden": hidden, "truth": truth, "verdict": diag["verdict"],
-           "baseline_chi2_per_dof": diag["baseline"]["chi2_per_dof"],
-           "top": top and top["candidate"], "fitted": top and top.get("strength"),
-           "interval_95": top and top.get("interval_95"), "carried_by": top and top.get("carried_by")}
-    named = diag["verdict"] == "match" and top and top["candidate"] == truth
-    row["right_effect_named"] = bool(named)
-    row["truth_inside_95"] = bool(named and row["interval_95"]
-                                  and row["interval_95"][0] <= true_value <= row["interval_95"][1])
-    row["ok"] = (not diag["verdict"] == "match") if truth is None else row["right_effect_named"]
-    if diag["verdict"] == "match" and top:
-        fit = f"{top['key']}={top['strength']:.4g}"
+        row = judge(case, json.load(fh))
+    if row["verdict"] == "match" and row["top"]:
+        fit = f"{row['key']}={row['fitted']:.4g}"
         fixed = both_tests(_named(runs, f"fixed-{case}-{fit}"), [fit], MODEL_SEEDS, profile, repose_profile)
         cj = os.path.join(out, f"compare_fixed_{case}")
         scoria("compare", meas, *fixed[0], *fixed[1], "--out", cj)
         with open(os.path.join(cj, "compare.json")) as fh:
-            row["fixed_chi2_per_dof"] = json.load(fh)["chi2_per_dof"]
-        if truth is not None:
-            row["ok"] = row["ok"] and row["truth_inside_95"] and row["fixed_chi2_per_dof"] < 2
+            row = judge(case, row["diagnosis"], json.load(fh)["chi2_per_dof"])
+    row.pop("diagnosis")
+    return row
+
+
+def judge(case, diag, fixed_chi2_per_dof=None):
+    """The summary row of one case from its diagnosis (and the rerun's chi2/dof, once made).
+
+    ``ok`` is the issue's target: for a library case the right effect named (``match``), the
+    true strength inside the stated 95 % interval and, after the rerun, chi2/dof < 2; for an
+    outside case, no ``match`` at all.
+
+    >>> d = {"verdict": "match", "baseline": {"chi2_per_dof": 9.0}, "candidates": [{"candidate":
+    ...      "cohesion", "key": "cohesion.strength", "strength": 9e3, "interval_95": [6e3, 14e3]}]}
+    >>> r = judge("cohesion", d); r["right_effect_named"], r["truth_inside_95"], r["ok"]
+    (True, True, False)
+    >>> judge("cohesion", d, 1.1)["ok"], judge("cohesion", d, 2.5)["ok"], judge("outside_mu_f_halved", d)["ok"]
+    (True, False, False)
+    """
+    hidden, truth = CASES[case]
+    top = diag["candidates"][0] if diag["candidates"] else {}
+    true_value = float(hidden.split("=", 1)[1])
+    interval = top.get("interval_95")
+    named = diag["verdict"] == "match" and top.get("candidate") == truth
+    row = {"case": case, "hidden": hidden, "truth": truth, "verdict": diag["verdict"],
+           "baseline_chi2_per_dof": diag["baseline"]["chi2_per_dof"],
+           "top": top.get("candidate"), "key": top.get("key"), "fitted": top.get("strength"),
+           "interval_95": interval, "carried_by": top.get("carried_by"),
+           "right_effect_named": bool(named),
+           "truth_inside_95": bool(named and interval and interval[0] <= true_value <= interval[1]),
+           "diagnosis": diag}
+    if truth is None:
+        row["ok"] = diag["verdict"] != "match"
+    else:
+        row["ok"] = row["truth_inside_95"] and fixed_chi2_per_dof is not None and fixed_chi2_per_dof < 2
+    if fixed_chi2_per_dof is not None:
+        row["fixed_chi2_per_dof"] = fixed_chi2_per_dof
     return row
 
 
