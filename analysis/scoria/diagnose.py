@@ -32,7 +32,12 @@ P(chi^2_J > chi2_base) >= ``P_ACCEPT``. Verdicts:
   ``DCHI2_DECISIVE`` (4, i.e. ~2 sigma); the measurement that would separate them is the
   observable (measured or not) with the largest predicted difference over its sigma;
 * ``match``: exactly one candidate is acceptable (or the best beats the next acceptable one by
-  more than ``DCHI2_DECISIVE``).
+  more than ``DCHI2_DECISIVE``);
+* ``beyond_plan``: as ``match``, but that candidate's best strength is the end of the searched
+  range past the plan's strengths, with the plan's last strength outside its 1-sigma interval
+  (``beyond_plan`` of the candidate; a physical bound of the strength does not count): the fit leans on an extrapolation no run supports (in the library
+  study it named twisting resistance for a halved sliding friction), so the advice is a plan
+  level beyond it (``next_level``), not a strength.
 
 >>> import numpy as np
 >>> rng = np.random.default_rng(0)
@@ -222,11 +227,17 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
     left95, right95 = int(np.argmax(inside95)), int(len(grid) - 1 - np.argmax(inside95[::-1]))
     best = grid[k]
     lo_b, hi_b, var = model.band(best)
+    extrapolated = bool(best < model.range[0] or best > model.range[1])
+    # the best strength is where the search stopped, past every run (the plan's last strength
+    # outside its 1-sigma interval too), and not at a physical bound
+    past = grid[left] > model.range[1] if best > model.range[1] else grid[right] < model.range[0]
+    beyond = bool(len(grid) > 1 and k in (0, len(grid) - 1) and extrapolated and past
+                  and not any(b is not None and np.isclose(best, b) for b in (bounds or ())))
     pred = np.clip(meas, lo_b, hi_b)         # the band's value nearest to each measurement
     return {"strength": float(best), "interval": [float(grid[left]), float(grid[right])],
             "interval_95": [float(grid[left95]), float(grid[right95])],
             "at_edge_95": bool(len(grid) > 1 and (left95 == 0 or right95 == len(grid) - 1)),
-            "extrapolated": bool(best < model.range[0] or best > model.range[1]),
+            "extrapolated": extrapolated, "beyond_plan": beyond,
             "disjoint": disjoint,
             "strength_sigma": float(abs(grid[right] - grid[left]) / 2),
             "at_edge": bool(len(grid) > 1 and (left == 0 or right == len(grid) - 1)),
@@ -320,7 +331,10 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
         out["message"] = ("no candidate explains the misfit: the missing effect is not in the library "
                           f"(acceptable means p >= {P_ACCEPT} for chi2 with J-1 = {J - 1} dof"
                           + (f"; best is {best['candidate']} with chi2/dof = {best['chi2_per_dof']:.3g},"
-                             f" p = {best['p_value']:.2g})" if best else ")"))
+                             f" p = {best['p_value']:.2g})" if best else ")")
+                          + (f"; its best strength, {best['strength']:.4g}, is where the search stopped past "
+                             "the plan's strengths: a plan level beyond it may explain the misfit"
+                             if best and best.get("beyond_plan") else ""))
     elif len(good) >= 2 and good[1]["chi2"] - good[0]["chi2"] < DCHI2_DECISIVE:
         a, b = good[0], good[1]
         d0 = (a["prediction"] - b_mean) / sigma
@@ -337,6 +351,19 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
                           f"{sep['observable']} (predicted difference {sep['difference']:.3g} = "
                           f"{sep['in_sigma']:.2g} sigma)")
         out["cosine"] = cos
+    elif good[0].get("beyond_plan"):
+        a = good[0]
+        lo, hi = a["model"].range
+        nxt = (hi + 2 * EXTRAPOLATE * (hi - lo)) if a["strength"] > hi else (lo - 2 * EXTRAPOLATE * (hi - lo))
+        bound = (bounds or {}).get(a["candidate"])
+        if bound is not None:
+            nxt = min(max(nxt, -np.inf if bound[0] is None else bound[0]), np.inf if bound[1] is None else bound[1])
+        out["verdict"] = "beyond_plan"
+        out["next_level"] = float(nxt)
+        out["message"] = (f"{a['candidate']} fits best (chi2/dof {chi2_base / J:.3g} -> {a['chi2_per_dof']:.3g}, "
+                          f"p = {a['p_value']:.2g}) at the end of the searched range, {a['strength']:.4g}, past "
+                          f"the plan's strengths [{lo:.4g}, {hi:.4g}]: no run supports the response there; "
+                          f"add a plan level at about {nxt:.4g} and diagnose again")
     else:
         a = good[0]
         out["verdict"] = "match"

@@ -216,3 +216,27 @@ def test_saturating_response_keeps_the_truth_inside_its_intervals():
         covered_1s += top["interval"][0] <= 0.5 <= top["interval"][1]
     print(f"95 % interval covers the truth in {covered}/{trials}, 1 sigma in {covered_1s}/{trials}")
     assert covered >= 0.92 * trials and covered_1s >= 0.4 * trials, (covered, covered_1s)
+
+
+def test_a_fit_past_the_plan_asks_for_a_level_beyond_it_not_a_strength():
+    """Truth 2.65 with plan strengths 1 and 2: the search stops at 2.5 (25 % past the plan) and
+    the best fit sits there, on no run: beyond_plan with a next level, never match. At a physical
+    bound of the strength the same fit is a match (the bound is a fact, not a plan's choice).
+    Far past it (truth 4) no fit is acceptable, and the message says where the best one stopped."""
+    rng = np.random.default_rng(21)
+    verdicts, bounded = [], []
+    for _ in range(30):
+        fp, _ = _library(rng)
+        base, runs = _plan_runs(fp, rng)
+        data = _data(fp["twisting"], 2.65, rng)
+        res = diagnose_arrays(data, SIGMA, LABELS, base, runs, neutral={c: 0.0 for c in fp})
+        verdicts.append(res["verdict"])
+        if res["verdict"] == "beyond_plan":
+            assert res["candidates"][0]["candidate"] == "twisting" and res["next_level"] == pytest.approx(3.0)
+            assert "add a plan level at about 3" in res["message"]
+        bounded.append(diagnose_arrays(data, SIGMA, LABELS, base, runs, neutral={c: 0.0 for c in fp},
+                                       bounds={c: (0.0, 2.5) for c in fp})["verdict"])
+    assert "match" not in verdicts and verdicts.count("beyond_plan") >= 20
+    assert "beyond_plan" not in bounded and bounded.count("match") >= 20
+    far = diagnose_arrays(_data(fp["twisting"], 4.0, rng), SIGMA, LABELS, base, runs, neutral={c: 0.0 for c in fp})
+    assert far["verdict"] == "not_in_library" and "past the plan" in far["message"]
