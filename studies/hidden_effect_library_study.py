@@ -70,7 +70,7 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
         fit = f"{row['key']}={row['fitted']:.4g}"
         fixed = both_tests(_named(runs, f"fixed-{case}-{fit}"), [fit], MODEL_SEEDS, profile, repose_profile)
         cj = os.path.join(out, f"compare_fixed_{case}")
-        scoria("compare", meas, *fixed[0], *fixed[1], "--out", cj)
+        scoria("compare", meas, *fixed[0], *fixed[1], "--out", cj, "--history", os.path.join(out, "history.jsonl"))
         with open(os.path.join(cj, "compare.json")) as fh:
             row = judge(case, row["diagnosis"], json.load(fh)["chi2_per_dof"])
     row.pop("diagnosis")
