@@ -35,9 +35,10 @@ P(chi^2_J > chi2_base) >= ``P_ACCEPT``. Verdicts:
   more than ``DCHI2_DECISIVE``);
 * ``beyond_plan``: as ``match``, but that candidate's best strength is the end of the searched
   range past the plan's strengths, with the plan's last strength outside its 1-sigma interval
-  (``beyond_plan`` of the candidate; a physical bound of the strength does not count): the fit leans on an extrapolation no run supports (in the library
-  study it named twisting resistance for a halved sliding friction), so the advice is a plan
-  level beyond it (``next_level``), not a strength.
+  (``beyond_plan`` of the candidate; a physical bound of the strength does not count): the fit
+  leans on an extrapolation no run supports (in the library study it named twisting resistance
+  for a halved sliding friction), so the advice is a plan level beyond it (``next_level``), not
+  a strength.
 
 >>> import numpy as np
 >>> rng = np.random.default_rng(0)
