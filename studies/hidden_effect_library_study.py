@@ -65,15 +65,15 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
     dj = os.path.join(out, f"diagnosis_{case}.json")
     scoria("diagnose", meas, "--baseline", *base, "--runs", *plan_runs, "--out", dj, *candidate_args(CANDIDATES))
     with open(dj) as fh:
-        row = judge(case, json.load(fh))
+        diag = json.load(fh)
+    row = judge(case, diag)
     if row["verdict"] == "match" and row["top"]:
         fit = f"{row['key']}={row['fitted']:.4g}"
         fixed = both_tests(_named(runs, f"fixed-{case}-{fit}"), [fit], MODEL_SEEDS, profile, repose_profile)
         cj = os.path.join(out, f"compare_fixed_{case}")
         scoria("compare", meas, *fixed[0], *fixed[1], "--out", cj, "--history", os.path.join(out, "history.jsonl"))
         with open(os.path.join(cj, "compare.json")) as fh:
-            row = judge(case, row["diagnosis"], json.load(fh)["chi2_per_dof"])
-    row.pop("diagnosis")
+            row = judge(case, diag, json.load(fh)["chi2_per_dof"])
     return row
 
 
@@ -101,8 +101,7 @@ def judge(case, diag, fixed_chi2_per_dof=None):
            "top": top.get("candidate"), "key": top.get("key"), "fitted": top.get("strength"),
            "interval_95": interval, "carried_by": top.get("carried_by"),
            "right_effect_named": bool(named),
-           "truth_inside_95": bool(named and interval and interval[0] <= true_value <= interval[1]),
-           "diagnosis": diag}
+           "truth_inside_95": bool(named and interval and interval[0] <= true_value <= interval[1])}
     if truth is None:
         row["ok"] = diag["verdict"] != "match"
     else:

@@ -356,9 +356,8 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
         a = good[0]
         lo, hi = a["model"].range
         nxt = (hi + 2 * EXTRAPOLATE * (hi - lo)) if a["strength"] > hi else (lo - 2 * EXTRAPOLATE * (hi - lo))
-        bound = (bounds or {}).get(a["candidate"])
-        if bound is not None:
-            nxt = min(max(nxt, -np.inf if bound[0] is None else bound[0]), np.inf if bound[1] is None else bound[1])
+        bound = (bounds or {}).get(a["candidate"]) or (None, None)
+        nxt = np.clip(nxt, -np.inf if bound[0] is None else bound[0], np.inf if bound[1] is None else bound[1])
         out["verdict"] = "beyond_plan"
         out["next_level"] = float(nxt)
         out["message"] = (f"{a['candidate']} fits best (chi2/dof {chi2_base / J:.3g} -> {a['chi2_per_dof']:.3g}, "

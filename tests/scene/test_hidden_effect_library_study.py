@@ -55,7 +55,7 @@ def test_every_library_case_is_one_of_the_candidates_and_a_valid_change():
 def test_the_verdict_rule_of_the_issue(case, diag, fixed, ok):
     row = study.judge(case, diag, fixed)
     assert row["ok"] is ok
-    assert row["diagnosis"] is diag and row["verdict"] == diag["verdict"]
+    assert row["verdict"] == diag["verdict"]
 
 
 def test_a_bad_case_is_refused_before_any_folder(tmp_path, capsys):
