@@ -222,7 +222,10 @@ def test_a_fit_past_the_plan_asks_for_a_level_beyond_it_not_a_strength():
     """Truth 2.65 with plan strengths 1 and 2: the search stops at 2.5 (25 % past the plan) and
     the best fit sits there, on no run: beyond_plan with a next level, never match. At a physical
     bound of the strength the same fit is a match (the bound is a fact, not a plan's choice).
-    Far past it (truth 4) no fit is acceptable, and the message says where the best one stopped."""
+    Far past it (truth 4) no fit is acceptable, and the message says where the best one stopped.
+    Measured over generator seeds 21 / 1 / 2 (30 trials each): beyond_plan 24 / 23 / 25, match
+    0 / 2 / 2 (noise pulls the best fit inside the range, a legitimate match), bounded match
+    24 / 25 / 27; pure numpy, so seed 21's draw is the same on every CPU."""
     rng = np.random.default_rng(21)
     verdicts, bounded = [], []
     for _ in range(30):
