@@ -4,7 +4,8 @@ candidate effect's strength.
 Definition. For a candidate effect c with strength s (s0 = the baseline's value, "effect absent"),
 each measured point j gets a response model f_cj(s) = sum_p b_jp (s - s0)^p (p <= 1 with two
 distinct strengths, p <= 2 with three or more), fitted by least squares to the plan runs (mean
-over seeds at each strength, weight n_seeds / sigma_seed^2, sigma_seed pooled over all groups).
+over seeds at each strength, weight n_seeds / sigma_seed^2, sigma_seed pooled over all groups;
+strengths closer than ``POOL_LEVELS`` (1 %) of the explored span are one level).
 The model's own variance v_cj(s) comes from the fit covariance, so seed scatter propagates into
 
     chi2_c(s) = sum_j (f_cj(s) - m_j)^2 / (sigma_j^2 + v_cj(s)).
@@ -17,7 +18,13 @@ lies between the chord of its segment and the neighbouring segments' lines exten
 between the two level means; its term is zero inside the band,
 (clip(m_j, lo_j, hi_j) - m_j)^2 / (sigma_j^2 + v_j(s)), v_j from the level means' seed scatter
 (``response_shape`` in the result names the shape per point: "quadratic", "linear" with two
-strengths, "monotone band"). Where chi2 is flat the fitted strength is the middle of the flat
+strengths, "monotone band", "between levels"). With four or more strengths an observable whose
+level means refute the quadratic (its lack-of-fit chi2 over the levels exceeds 2 (L - 3), Akaike's
+criterion: a threshold such as a cohesive column that stands) is trusted at its level means only:
+between two of them its band is [min, max] of the two ("between levels"), variance the larger of
+the two level means'. The bands' variances are per level: each level's own seed scatter moderated
+toward the pooled one with ``MODERATE_DOF`` (2) prior degrees of freedom (the scatter depends on
+the strength: near a threshold a level mixes columns that stood and slumped). Where chi2 is flat the fitted strength is the middle of the flat
 stretch and the intervals span it: the data do not locate the strength there.
 
 The fitted strength s* minimises chi2_c over the explored range; its 1-sigma interval is the
@@ -66,6 +73,32 @@ EXTRAPOLATE = 0.25
 #: Fewer degrees of freedom than this in the pooled seed scatter trigger a warning.
 MIN_SCATTER_DOF = 3
 
+#: Prior degrees of freedom of the pooled seed scatter in each level's own (ResponseModel.level_var).
+MODERATE_DOF = 2
+#: Strengths closer than this fraction of the explored span are one level of the response model.
+POOL_LEVELS = 0.01
+
+
+def _pool_close_levels(s):
+    """The strengths ``s`` with each run of neighbours closer than POOL_LEVELS x the span replaced
+    by their mean: two levels 0.3 % of the span apart (a rerun at 14.95 kPa beside a plan level at
+    15) would make a segment whose line, extended past the plan, swings with the seed noise.
+
+    >>> _pool_close_levels(np.array([0.0, 5.0, 14.95, 14.95, 15.0, 15.0])).tolist()
+    [0.0, 5.0, 14.975, 14.975, 14.975, 14.975]
+    """
+    s = np.asarray(s, float).copy()
+    lv = np.unique(s)
+    if len(lv) < 2:
+        return s
+    gap = POOL_LEVELS * (lv[-1] - lv[0])
+    groups = np.concatenate([[0], np.cumsum(np.diff(lv) >= gap)])
+    for g in np.unique(groups):
+        members = np.isin(s, lv[groups == g])
+        s[members] = s[members].mean()
+    return s
+
+
 class ResponseModel:
     """Polynomial response of J observables to one strength, fitted to runs (s, y[J]).
 
@@ -82,7 +115,7 @@ class ResponseModel:
     """
 
     def __init__(self, points, s0, scatter):
-        s = np.array([p[0] for p in points], float)
+        s = _pool_close_levels(np.array([p[0] for p in points], float))
         y = np.array([np.asarray(p[1], float) for p in points])
         self.s0 = float(s0)
         levels = np.unique(s)
@@ -96,6 +129,13 @@ class ResponseModel:
             self.scatter = np.maximum(pooled, np.asarray(scatter, float))
         else:
             self.scatter = np.asarray(scatter, float) * np.ones(y.shape[1])
+        # The seed scatter depends on the strength (near a threshold a level mixes columns that
+        # stood and slumped: heap heights 0.058 and 0.102 m at 5 kPa, 0.157 and 0.156 at 15), so
+        # the level means' variances are each level's own, moderated toward the pooled one with
+        # MODERATE_DOF prior degrees of freedom (a level of one run gets the pooled value).
+        pooled2 = self.scatter ** 2
+        self.level_var = np.array([(((y[s == v] - means[k]) ** 2).sum(axis=0) + MODERATE_DOF * pooled2)
+                                   / ((s == v).sum() - 1 + MODERATE_DOF) for k, v in enumerate(levels)])
         self.degree = min(2, len(levels) - 1)
         self.range = (float(levels.min()), float(levels.max()))
         G = np.vander(levels - self.s0, self.degree + 1, increasing=True)
@@ -115,12 +155,28 @@ class ResponseModel:
                 turn = self.s0 - self.coef[1] / (2 * self.coef[2])
             inside = (turn > self.range[0]) & (turn < self.range[1]) & (self.coef[2] != 0)
             self.banded = monotone & inside
+        # With four or more strengths the level means can refute the parabola: a threshold (the
+        # smoke column stands after the lift from some cohesion on: heap height 0.066, 0.080,
+        # 0.139, 0.156 m at 0, 5, 10, 15 kPa) is a step no quadratic follows, and its fit put the
+        # data's 0.134 m at 14.5 kPa (truth 10). Such an observable is only trusted at its level
+        # means, and between two of them the response may be anywhere between the two (a step can
+        # sit anywhere in the segment: a straight line there missed a synthetic step's truth in
+        # 99 of 100 trials). It gets that band when the level means are the better model by
+        # Akaike's criterion for known sigma: the quadratic's lack-of-fit chi2 exceeds 2 x the
+        # (L - 3) parameters the level means spend more.
+        self.piecewise = np.zeros(means.shape[1], bool)
+        if len(levels) >= 4:
+            G = np.vander(levels - self.s0, 3, increasing=True)
+            self.lack_of_fit = (counts[:, None] * (means - G @ self.coef) ** 2).sum(axis=0) / self.scatter ** 2
+            self.piecewise = (self.lack_of_fit > 2 * (len(levels) - 3)) & ~self.banded
 
     def shapes(self):
-        """Per observable: "quadratic", "linear" (two strengths) or "monotone band"."""
+        """Per observable: "quadratic", "linear" (two strengths), "monotone band" or "between
+        levels" (four or more strengths, the quadratic refuted by the level means)."""
         if self.degree < 2:
             return ["linear"] * len(self.banded)
-        return ["monotone band" if f else "quadratic" for f in self.banded]
+        return ["monotone band" if f else "between levels" if p else "quadratic"
+                for f, p in zip(self.banded, self.piecewise)]
 
     def _segment_line(self, k, s):
         """Value at ``s`` of the straight line through level means k and k + 1."""
@@ -131,16 +187,24 @@ class ResponseModel:
         g = (float(s) - self.s0) ** np.arange(self.degree + 1)
         return g @ self.coef, (g @ self.cov_unit @ g) * self.scatter ** 2
 
-    def _shape_band(self, s):
-        """Band of a monotone response of one curvature sign through the level means at ``s``."""
-        lv, y = self.levels, self.level_means
+    def _interpolated(self, s):
+        """(k, w, chord, var): the segment k of ``s`` (the end one outside the explored range),
+        its weight w, the straight line through level means k and k + 1 at ``s`` and that line's
+        variance from the level means' seed scatter."""
+        lv = self.levels
         k = int(np.clip(np.searchsorted(lv, s, side="right") - 1, 0, len(lv) - 2))
         w = (float(s) - lv[k]) / (lv[k + 1] - lv[k])
-        chord = self._segment_line(k, s)
-        var = ((1 - w) ** 2 / self.level_counts[k] + w ** 2 / self.level_counts[k + 1]) * self.scatter ** 2
+        n, v = self.level_counts, self.level_var
+        var = (1 - w) ** 2 * v[k] / n[k] + w ** 2 * v[k + 1] / n[k + 1]
+        return k, w, self._segment_line(k, s), var
+
+    def _shape_band(self, s):
+        """Band of a monotone response of one curvature sign through the level means at ``s``."""
+        y = self.level_means
+        k, w, chord, var = self._interpolated(s)
         if not 0.0 < w < 1.0:
             return chord, chord, var
-        outer = [self._segment_line(n, s) for n in (k - 1, k + 1) if 0 <= n <= len(lv) - 2]
+        outer = [self._segment_line(n, s) for n in (k - 1, k + 1) if 0 <= n <= len(self.levels) - 2]
         far = outer[0]
         for o in outer[1:]:                      # the tighter neighbour bound: closest to the chord
             far = np.where(np.abs(o - chord) < np.abs(far - chord), o, far)
@@ -156,12 +220,26 @@ class ResponseModel:
         (a saturating response is); such a curve lies between the chord of its segment and the
         neighbouring segments' lines extended into it (a secant lies on the far side of a convex
         or concave curve outside its own interval) and between the two level means (monotone).
-        Outside the explored range the end segment's line is extended (no band)."""
-        mean, var = self._quadratic(s)
+        Outside the explored range the end segment's line is extended (no band). "Between
+        levels" observables: between two level means anything between them (a response monotone
+        in the segment, of unknown shape), the variance the larger of the two level means'; at a level
+        its mean; outside the explored range the end segment's line."""
+        lo, var = self._quadratic(s)
+        hi = lo
+        if self.piecewise.any():
+            k, w, chord, c_var = self._interpolated(s)
+            y, n = self.level_means, self.level_counts
+            inside = 0.0 < w < 1.0
+            p_lo = np.minimum(y[k], y[k + 1]) if inside else chord
+            p_hi = np.maximum(y[k], y[k + 1]) if inside else chord
+            v = self.level_var
+            p_var = np.maximum(v[k] / n[k], v[k + 1] / n[k + 1]) if inside else c_var
+            lo, hi = np.where(self.piecewise, p_lo, lo), np.where(self.piecewise, p_hi, hi)
+            var = np.where(self.piecewise, p_var, var)
         if not self.banded.any():
-            return mean, mean, var
+            return lo, hi, var
         b_lo, b_hi, b_var = self._shape_band(s)
-        return (np.where(self.banded, b_lo, mean), np.where(self.banded, b_hi, mean),
+        return (np.where(self.banded, b_lo, lo), np.where(self.banded, b_hi, hi),
                 np.where(self.banded, b_var, var))
 
     def predict(self, s):
@@ -302,6 +380,7 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
                         "acceptable": p >= P_ACCEPT,
                         "explained": 1.0 - fit["chi2"] / chi2_base if chi2_base > 0 else 0.0,
                         "fixes": fixes, "worsens": worsens, "n_runs": len(pts),
+                        "levels": model.levels.tolist(), "level_runs": model.level_counts.astype(int).tolist(),
                         "response_shape": dict(zip(labels, model.shapes()))})
     results.sort(key=lambda r: r["chi2"])
     out = {"baseline": {"chi2": chi2_base, "dof": J, "chi2_per_dof": chi2_base / J,

@@ -243,3 +243,45 @@ def test_a_fit_past_the_plan_asks_for_a_level_beyond_it_not_a_strength():
     assert "beyond_plan" not in bounded and bounded.count("match") >= 20
     far = diagnose_arrays(_data(fp["twisting"], 4.0, rng), SIGMA, LABELS, base, runs, neutral={c: 0.0 for c in fp})
     assert far["verdict"] == "not_in_library" and "past the plan" in far["message"]
+
+
+def test_a_threshold_response_keeps_the_truth_inside_its_intervals(monkeypatch):
+    """A step (logistic at 0.75, width 0.06, on a slow rise: a cohesive column that stands from
+    some strength on), probed at 0 (4 seeds), 0.5, 1.0, 1.5 (2 seeds each), truth 0.8 inside the
+    step. The quadratic through four level means cannot follow it; the level means refute it
+    (Akaike) and the step's observables get the band between the two levels. Measured over
+    generator seeds 16 / 1 / 2 (100 trials, truth 0.8 and 0.9): the band's 95 % interval covers
+    the truth 100 / 100 / 100 times (1 sigma 96-100), the quadratic's 0 times; a straight line
+    between the level means instead of the band covered it 0-1 times. Pure numpy: the same draw
+    on every CPU."""
+    import scoria.diagnose as dg
+    fp, _ = _library(np.random.default_rng(16))
+
+    def curve(s):
+        return (3.0 / (1.0 + np.exp(-(s - 0.75) / 0.06)) + 0.3 * s) * fp["cohesion"]
+
+    def trials(n=30):
+        rng = np.random.default_rng(16)
+        covered, shapes = 0, set()
+        for _ in range(n):
+            base = rng.normal(0, SEED_SD, (4, J)) + curve(0.0)
+            runs = {"cohesion": [(s, curve(s) + rng.normal(0, SEED_SD, J)) for s in (0.5, 1.0, 1.5) for _ in range(2)]}
+            res = diagnose_arrays(curve(0.8) + rng.normal(0, SIGMA), SIGMA, LABELS, base, runs,
+                                  neutral={"cohesion": 0.0})
+            top = res["candidates"][0]
+            assert res["verdict"] == "match" and top["levels"] == [0.0, 0.5, 1.0, 1.5]
+            covered += top["interval_95"][0] <= 0.8 <= top["interval_95"][1]
+            shapes |= set(top["response_shape"].values())
+        return covered, shapes
+
+    covered, shapes = trials()
+    assert covered >= 27 and "between levels" in shapes, (covered, shapes)
+    init = dg.ResponseModel.__init__
+
+    def quadratic_only(self, *args):
+        init(self, *args)
+        self.piecewise[:] = False
+
+    monkeypatch.setattr(dg.ResponseModel, "__init__", quadratic_only)
+    covered_q, shapes_q = trials()
+    assert covered_q <= 3 and "between levels" not in shapes_q, covered_q
