@@ -38,6 +38,13 @@ from scipy import stats
 from .errors import ScoriaInputError
 
 
+#: A heap that kept at least this fraction of its filled column's height after the lift is a
+#: standing column, not a cone: its cone fit is no angle of repose. Measured on the smoke heaps
+#: of the hidden-effect study (x 3000): cohesion 10 / 15 kPa kept 0.93-0.99 (base = the
+#: vessel's), 5 kPa 0.43 and 0.89 (half stood, base 1.2 x the vessel's), cohesionless 0.46.
+COLUMN_STOOD = 0.9
+
+
 def _t95(dof):
     """Two-sided 95 % Student-t quantile for ``dof`` degrees of freedom."""
     return float(stats.t.ppf(0.975, max(int(dof), 1)))
@@ -109,6 +116,8 @@ def _line_fit(r, h):
     n = len(r)
     if n < 3 or np.ptp(r) <= 0:
         return None
+    if np.ptp(h) == 0:                       # an exactly level surface: linregress's stderr is NaN
+        return 0.0, 0.0, n - 2
     res = stats.linregress(r, h)
     return -float(res.slope), float(res.stderr), n - 2
 
@@ -330,6 +339,11 @@ def measure_run(run_dir, n_sectors=8, spheres=None):
         res = angle_of_repose(centres, radii, floor_z, axis, n_sectors=n_sectors)
     except ScoriaInputError as exc:
         raise ScoriaInputError(f"{run_dir}: {exc}") from None
+    if isinstance(top, (int, float)) and math.isfinite(top) and top > floor_z:
+        # the slump: how much of the filled column's height the heap kept after the lift
+        res["fill_height"] = float(top - floor_z)
+        res["height_retained"] = float(res["heap_height"] / (top - floor_z))
+        res["column_stood"] = bool(res["height_retained"] >= COLUMN_STOOD)
     res["name"] = str(meta.get("name") or os.path.basename(os.path.normpath(os.path.abspath(run_dir))))
     res["sample"] = meta.get("sample")
     res["run_dir"] = run_dir

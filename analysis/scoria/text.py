@@ -234,6 +234,12 @@ def repose_table(res):
     lines.append(f"  heap height H = {1e3 * res['heap_height']:.1f} +- {0.5e3 * res['ring_width']:.1f} mm, "
                  f"base diameter D = {1e3 * res['heap_base_diameter']:.1f} +- {1e3 * res['ring_width']:.1f} mm "
                  f"(D at {1e3 * res['reference_height']:.1f} mm above the floor)")
+    if "height_retained" in res:
+        lines.append(f"  height retained H / fill height = {res['height_retained']:.3f} "
+                     f"(fill {1e3 * res['fill_height']:.1f} mm)")
+    if res.get("column_stood"):
+        lines.append("  the column STOOD after the lift (it kept >= 90 % of its height): no heap formed, "
+                     "so the cone fit above is not an angle of repose; height_retained is the observable")
     secs = [s for s in res["sectors"] if s["angle_deg"] is not None]
     if secs:
         lines.append("  per sector (azimuth deg: angle deg): " + ", ".join(

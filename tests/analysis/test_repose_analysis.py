@@ -145,3 +145,27 @@ def test_cone_carved_from_finney_packing_lies_in_its_ci(angle, floor_z):
     lo, hi = res["angle_of_repose_ci95"]
     assert lo < angle < hi
     assert hi - lo < 30.0
+
+
+def test_a_column_that_stood_is_flagged_not_read_as_a_heap(tmp_path, capsys):
+    """A cohesive column can stand after the lift (the smoke column at 10-15 kPa kept 93-99 % of
+    its height; its cone fit read 1.4 or 48 deg). A cone from a column twice its height slumped;
+    a cylinder of grains as tall as the column stood."""
+    c, r = synthetic_cone(31.0, 0.1, 0.0015, seed=6, floor_z=0.0)
+    height = float(np.max(c[:, 2] + r))
+    meta = {"format_version": 1, "kind": "repose", "name": "heap", "sample": "sample1",
+            "repose": {"floor_z": 0.0, "axis_xy": [0.0, 0.0], "fill_top": 2 * height}}
+    _write_run(tmp_path / "heap", c, r, meta)
+    assert main(["repose", str(tmp_path / "heap")]) == 0
+    heap = json.loads((tmp_path / "heap" / "repose" / "analysis.json").read_text())
+    assert heap["column_stood"] is False and 0.4 < heap["height_retained"] < 0.6
+    g = 0.003                                            # grain diameter
+    xy = [(x, y) for x in np.arange(-0.04, 0.0401, g) for y in np.arange(-0.04, 0.0401, g) if x * x + y * y <= 0.04 ** 2]
+    col = np.array([(x, y, z) for z in np.arange(g / 2, 0.15, g) for x, y in xy])
+    meta["repose"]["fill_top"] = 0.15
+    _write_run(tmp_path / "column", col, np.full(len(col), g / 2), meta)
+    capsys.readouterr()
+    assert main(["repose", str(tmp_path / "column")]) == 0
+    assert "column STOOD" in capsys.readouterr().out
+    stood = json.loads((tmp_path / "column" / "repose" / "analysis.json").read_text())
+    assert stood["column_stood"] is True and stood["height_retained"] > 0.95
