@@ -13,7 +13,11 @@ heap per seed, plus the noise of ``params/measurements/smoke_noise.yaml``); then
 diagnose`` ranks the default candidates (the library minus the baseline's effects, plus the
 baseline's mu_r) on every observable of :data:`OBSERVABLES` of both tests at once. On a ``match``
 the model is rerun with the fitted strength and compared again. One plan serves all cases: the
-baseline and its candidates do not depend on the data.
+baseline and its candidates do not depend on the data. A case the first plan does not resolve
+gets up to :data:`ROUNDS` rounds, as a user would run them (:func:`next_level`): a
+``beyond_plan`` fit adds the level the diagnosis asks for; a ``match`` whose rerun fails adds the
+rerun's runs to the plan and a level that splits the plan segment the fit lies in; then the
+case is diagnosed again (``diagnosis_<case>_round<r>.json``).
 
 Target (issue 15): ``match`` with the right effect in every library case, no ``match`` for the
 outside cases, the truth inside the stated 95 % interval, chi2/dof < 2 after the rerun. Prints
@@ -21,6 +25,7 @@ one table row per case (also OUT/summary.json). Simulations run SCORIA_LOOP_JOBS
 (default 2); finished runs are reused (resume). Runs under any Python 3; calls the scoria CLI.
 """
 import argparse
+import bisect
 import json
 import os
 import sys
@@ -36,6 +41,10 @@ NOISE = os.path.join(ROOT, "params", "measurements", "smoke_noise.yaml")
 OBSERVABLES = ("porosity,porosity_lower_half,coordination_number_all,rattler_fraction_all,"
                "floor_load_fraction,angle_of_repose_deg,heap_height,heap_base_diameter")
 MODEL_SEEDS, DATA_SEEDS, PLAN_SEEDS = (1, 2, 3, 4), (11, 12), "1,2"
+#: Diagnoses per case at most (the first plan's and up to three refinements).
+ROUNDS = 4
+#: A rerun at the fitted strength passes below this chi2/dof (the issue's target).
+RERUN_PASS = 2.0
 #: Default candidates of the shipped baseline plus its own rolling resistance's strength.
 #: Wall friction not at its plan level 0: a heap on a frictionless floor never comes to rest.
 CANDIDATES = ["clumps", "cohesion", "twisting_resistance", "wall_friction.mu_w=0.35,0.5",
@@ -59,22 +68,76 @@ def _named(runs, name):
 
 
 def run_case(case, out, base, plan_runs, profile, repose_profile):
-    """Data, diagnosis, rerun and compare of one case: its summary row."""
+    """Data, diagnosis, rerun and compare of one case, refined for up to ROUNDS rounds: its summary
+    row (``rounds``: each round's verdict, fit, rerun chi2/dof and the level it added)."""
     runs = os.path.join(out, "runs")
     meas = run_data_only(case, out, profile, repose_profile)
-    dj = os.path.join(out, f"diagnosis_{case}.json")
-    scoria("diagnose", meas, "--baseline", *base, "--runs", *plan_runs, "--out", dj, *candidate_args(CANDIDATES))
-    with open(dj) as fh:
-        diag = json.load(fh)
-    row = judge(case, diag)
-    if row["verdict"] == "match" and row["top"]:
-        fit = f"{row['key']}={row['fitted']:.4g}"
-        fixed = both_tests(_named(runs, f"fixed-{case}-{fit}"), [fit], MODEL_SEEDS, profile, repose_profile)
-        cj = os.path.join(out, f"compare_fixed_{case}")
-        scoria("compare", meas, *fixed[0], *fixed[1], "--out", cj, "--history", os.path.join(out, "history.jsonl"))
-        with open(os.path.join(cj, "compare.json")) as fh:
-            row = judge(case, diag, json.load(fh)["chi2_per_dof"])
+    added, rounds = [], []
+    for r in range(1, ROUNDS + 1):
+        tag = case if r == 1 else f"{case}_round{r}"
+        dj = os.path.join(out, f"diagnosis_{tag}.json")
+        scoria("diagnose", meas, "--baseline", *base, "--runs", *plan_runs, *added, "--out", dj,
+               *candidate_args(CANDIDATES))
+        with open(dj) as fh:
+            diag = json.load(fh)
+        row = judge(case, diag)
+        if row["verdict"] == "match" and row["top"]:
+            fit = f"{row['key']}={row['fitted']:.4g}"
+            fixed = both_tests(_named(runs, f"fixed-{case}-{fit}"), [fit], MODEL_SEEDS, profile, repose_profile)
+            cj = os.path.join(out, f"compare_fixed_{tag}")
+            scoria("compare", meas, *fixed[0], *fixed[1], "--out", cj, "--history",
+                   os.path.join(out, "history.jsonl"))
+            with open(os.path.join(cj, "compare.json")) as fh:
+                row = judge(case, diag, json.load(fh)["chi2_per_dof"])
+            added += fixed[0] + fixed[1]      # runs at the fitted strength: a plan level for free
+        level = next_level(diag, row.get("fixed_chi2_per_dof"))
+        rounds.append({"round": r, "verdict": row["verdict"], "top": row["top"], "fitted": row["fitted"],
+                       "interval_95": row["interval_95"], "rerun_chi2_per_dof": row.get("fixed_chi2_per_dof"),
+                       "added_level": level and f"{level[0]}={level[1]:.6g}"})
+        if level is None or r == ROUNDS:
+            break
+        name = f"{row['top']}-{level[1]:.6g}"
+        more = both_tests(lambda test, s, name=name: os.path.join(runs, "refine", f"{name}-{test}-seed{s}"),
+                          [f"{level[0]}={level[1]:.6g}"], [int(s) for s in PLAN_SEEDS.split(",")],
+                          profile, repose_profile)
+        added += more[0] + more[1]
+    row["rounds"] = rounds
     return row
+
+
+def next_level(diag, rerun_chi2_per_dof=None):
+    """(key, strength) of the plan level a user adds after this diagnosis, or None (done, or
+    nothing a new level can help: nothing_missing, not_in_library, cannot_tell_apart).
+
+    ``beyond_plan``: the level the diagnosis asks for (``next_level``). ``match`` whose rerun
+    failed (chi2/dof >= RERUN_PASS): the middle of the plan segment (between the candidate's
+    ``levels`` and the rerun's strength, now a level too) that holds the middle of the fit's
+    1-sigma interval, i.e. the response between runs that the plan did not resolve (a threshold,
+    a saturation); None when that segment is narrower than 2 % of the plan's span (refined
+    enough: the miss is not the plan's).
+
+    >>> d = {"verdict": "match", "candidates": [{"key": "cohesion.strength", "strength": 12862,
+    ...      "interval": [10547, 14967], "levels": [0, 5000, 10000, 14967]}]}
+    >>> next_level(d, 3.26), next_level(d, 1.1), next_level(d)
+    (('cohesion.strength', 11431.0), None, None)
+    >>> next_level({"verdict": "beyond_plan", "next_level": 0.75,
+    ...             "candidates": [{"key": "twisting_resistance.eta_twist"}]})
+    ('twisting_resistance.eta_twist', 0.75)
+    """
+    top = diag["candidates"][0] if diag.get("candidates") else {}
+    if diag["verdict"] == "beyond_plan" and diag.get("next_level") is not None:
+        return top["key"], float(diag["next_level"])
+    if diag["verdict"] != "match" or rerun_chi2_per_dof is None or rerun_chi2_per_dof < RERUN_PASS:
+        return None
+    levels = sorted(set(top.get("levels") or []) | {top["strength"]})
+    if len(levels) < 2:
+        return None
+    mid = 0.5 * (top["interval"][0] + top["interval"][1])
+    k = min(max(bisect.bisect_left(levels, mid) - 1, 0), len(levels) - 2)
+    lo, hi = levels[k], levels[k + 1]
+    if hi - lo < 0.02 * (levels[-1] - levels[0]):
+        return None
+    return top["key"], 0.5 * (lo + hi)
 
 
 def judge(case, diag, fixed_chi2_per_dof=None):
@@ -138,13 +201,15 @@ def main(argv=None):
     with open(os.path.join(out, "summary.json.tmp"), "w") as fh:
         json.dump(summary, fh, indent=2)
     os.replace(os.path.join(out, "summary.json.tmp"), os.path.join(out, "summary.json"))
-    print("| case | hidden | baseline chi2/dof | verdict | top (fitted, 95 %) | carried by | rerun chi2/dof | ok |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| case | hidden | baseline chi2/dof | verdict | top (fitted, 95 %) | carried by | rerun chi2/dof | "
+          "rounds (levels added) | ok |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         fit = "" if r["fitted"] is None else f"{r['fitted']:.3g} {r['interval_95']}"
+        added = ", ".join(x["added_level"] for x in r["rounds"] if x["added_level"]) or "-"
         print(f"| {r['case']} | {r['hidden']} | {r['baseline_chi2_per_dof']:.2f} | {r['verdict']} | "
               f"{r['top']} {fit} | {r['carried_by']} | {r.get('fixed_chi2_per_dof', '-')} | "
-              f"{'yes' if r['ok'] else 'NO'} |")
+              f"{len(r['rounds'])} ({added}) | {'yes' if r['ok'] else 'NO'} |")
     return 0
 
 

@@ -7,6 +7,7 @@ truth inside the 95 % interval, chi2/dof < 2 after the rerun; no match for an ou
 a bad option is refused before any folder is made.
 """
 import doctest
+import json
 import os
 import sys
 
@@ -65,3 +66,46 @@ def test_a_bad_case_is_refused_before_any_folder(tmp_path, capsys):
     assert exc.value.code == 2
     assert "gravity_off" in capsys.readouterr().err.strip().splitlines()[-1]
     assert not out.exists()
+
+
+def test_a_failed_rerun_refines_the_plan_and_diagnoses_again(tmp_path, monkeypatch):
+    """The round driver without yade: round 1 matches cohesion at 14.95 kPa (plan levels 0, 5,
+    15 kPa) and its rerun fails (chi2/dof 3.3), so the rerun's runs and a level splitting the
+    segment the fit lies in (5 to 14.95 kPa: 9.975 kPa, plan seeds) join the plan; round 2
+    matches 10.2 kPa and its rerun passes: two rounds, the case judged on the last one."""
+    fits = iter([(14950.0, [14550.0, 15330.0], [0.0, 5000.0, 15000.0]),
+                 (10200.0, [9000.0, 11500.0], [0.0, 5000.0, 10000.0, 14950.0, 15000.0])])
+    reruns = iter([3.3, 1.1])
+    calls = []
+
+    def fake_scoria(cmd, *args):
+        out = args[args.index("--out") + 1]
+        calls.append((cmd, args))
+        if cmd == "diagnose":
+            s, interval, levels = next(fits)
+            d = _diag("match", "cohesion", "cohesion.strength", s, [interval[0] - 500, interval[1] + 500])
+            d["candidates"][0].update(interval=interval, levels=levels)
+            with open(out, "w") as fh:
+                json.dump(d, fh)
+        elif cmd == "compare":
+            os.makedirs(out, exist_ok=True)
+            with open(os.path.join(out, "compare.json"), "w") as fh:
+                json.dump({"chi2_per_dof": next(reruns)}, fh)
+
+    made = []
+
+    def fake_both(folder_of, sets, seeds, profile, repose_profile):
+        made.append((sets, tuple(seeds)))
+        return [folder_of("specimen", s) for s in seeds], [folder_of("repose", s) for s in seeds]
+
+    monkeypatch.setattr(study, "scoria", fake_scoria)
+    monkeypatch.setattr(study, "both_tests", fake_both)
+    monkeypatch.setattr(study, "run_data_only", lambda *a: str(tmp_path / "meas.yaml"))
+    row = study.run_case("cohesion", str(tmp_path), ["b1"], ["p1"], "smoke", "smoke")
+    assert [x["round"] for x in row["rounds"]] == [1, 2] and row["ok"]
+    assert row["rounds"][0]["added_level"] == "cohesion.strength=9975" and row["rounds"][1]["added_level"] is None
+    assert made == [(["cohesion.strength=1.495e+04"], study.MODEL_SEEDS), (["cohesion.strength=9975"], (1, 2)),
+                    (["cohesion.strength=1.02e+04"], study.MODEL_SEEDS)]
+    second = [a for c, a in calls if c == "diagnose"][1]
+    assert any("refine" in a and "cohesion-9975-repose-seed2" in a for a in second)
+    assert any("fixed-cohesion-cohesion.strength=1.495e+04-specimen-s4" in a for a in second)
