@@ -24,8 +24,9 @@ criterion: a threshold such as a cohesive column that stands) is trusted at its 
 between two of them its band is [min, max] of the two ("between levels"), variance the larger of
 the two level means'. The bands' variances are per level: each level's own seed scatter moderated
 toward the pooled one with ``MODERATE_DOF`` (2) prior degrees of freedom (the scatter depends on
-the strength: near a threshold a level mixes columns that stood and slumped). Where chi2 is flat the fitted strength is the middle of the flat
-stretch and the intervals span it: the data do not locate the strength there.
+the strength: near a threshold a level mixes columns that stood and slumped). Where chi2 is flat
+the fitted strength is the middle of the flat stretch and the intervals span it: the data do not
+locate the strength there.
 
 The fitted strength s* minimises chi2_c over the explored range; its 1-sigma interval is the
 envelope of the set where chi2_c(s) <= chi2_c(s*) + 1, its 95 % interval (``interval_95``) the
@@ -165,6 +166,7 @@ class ResponseModel:
         # Akaike's criterion for known sigma: the quadratic's lack-of-fit chi2 exceeds 2 x the
         # (L - 3) parameters the level means spend more.
         self.piecewise = np.zeros(means.shape[1], bool)
+        self.lack_of_fit = np.zeros(means.shape[1])        # of the quadratic; 0 below 4 levels
         if len(levels) >= 4:
             G = np.vander(levels - self.s0, 3, increasing=True)
             self.lack_of_fit = (counts[:, None] * (means - G @ self.coef) ** 2).sum(axis=0) / self.scatter ** 2
@@ -222,8 +224,8 @@ class ResponseModel:
         or concave curve outside its own interval) and between the two level means (monotone).
         Outside the explored range the end segment's line is extended (no band). "Between
         levels" observables: between two level means anything between them (a response monotone
-        in the segment, of unknown shape), the variance the larger of the two level means'; at a level
-        its mean; outside the explored range the end segment's line."""
+        in the segment, of unknown shape), the variance the larger of the two level means'; at a
+        level its mean; outside the explored range the end segment's line."""
         lo, var = self._quadratic(s)
         hi = lo
         if self.piecewise.any():
