@@ -89,7 +89,9 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
                    os.path.join(out, "history.jsonl"))
             with open(os.path.join(cj, "compare.json")) as fh:
                 row = judge(case, diag, json.load(fh)["chi2_per_dof"])
-            added += fixed[0] + fixed[1]      # runs at the fitted strength: a plan level for free
+            # runs at the fitted strength: a plan level for free (once: a refit at the same
+            # strength names the same folders, and a run counted twice would weigh double)
+            added = list(dict.fromkeys(added + fixed[0] + fixed[1]))
         level = next_level(diag, row.get("fixed_chi2_per_dof"))
         rounds.append({"round": r, "verdict": row["verdict"], "top": row["top"], "fitted": row["fitted"],
                        "interval_95": row["interval_95"], "rerun_chi2_per_dof": row.get("fixed_chi2_per_dof"),
@@ -100,7 +102,7 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
         more = both_tests(lambda test, s, name=name: os.path.join(runs, "refine", f"{name}-{test}-seed{s}"),
                           [f"{level[0]}={level[1]:.6g}"], [int(s) for s in PLAN_SEEDS.split(",")],
                           profile, repose_profile)
-        added += more[0] + more[1]
+        added = list(dict.fromkeys(added + more[0] + more[1]))
     row["rounds"] = rounds
     return row
 

@@ -109,3 +109,32 @@ def test_a_failed_rerun_refines_the_plan_and_diagnoses_again(tmp_path, monkeypat
     second = [a for c, a in calls if c == "diagnose"][1]
     assert any("refine" in a and "cohesion-9975-repose-seed2" in a for a in second)
     assert any("fixed-cohesion-cohesion.strength=1.495e+04-specimen-s4" in a for a in second)
+
+
+def test_a_refit_at_the_same_strength_does_not_count_its_runs_twice(tmp_path, monkeypatch):
+    """Rounds 1 and 2 both match 14.95 kPa and fail their reruns: the rerun's folders are the
+    same, and they enter the third diagnosis once."""
+    fit = (14950.0, [14550.0, 15330.0], [0.0, 5000.0, 15000.0])
+    seen = []
+
+    def fake_scoria(cmd, *args):
+        out = args[args.index("--out") + 1]
+        if cmd == "diagnose":
+            seen.append(args[args.index("--runs") + 1:args.index("--out")])
+            d = _diag("match", "cohesion", "cohesion.strength", fit[0], fit[1])
+            d["candidates"][0].update(interval=fit[1], levels=fit[2])
+            with open(out, "w") as fh:
+                json.dump(d, fh)
+        elif cmd == "compare":
+            os.makedirs(out, exist_ok=True)
+            with open(os.path.join(out, "compare.json"), "w") as fh:
+                json.dump({"chi2_per_dof": 3.0}, fh)
+
+    monkeypatch.setattr(study, "scoria", fake_scoria)
+    monkeypatch.setattr(study, "both_tests", lambda f, sets, seeds, p, rp: ([f("specimen", s) for s in seeds],
+                                                                           [f("repose", s) for s in seeds]))
+    monkeypatch.setattr(study, "run_data_only", lambda *a: str(tmp_path / "meas.yaml"))
+    row = study.run_case("cohesion", str(tmp_path), ["b1"], ["p1"], "smoke", "smoke")
+    assert len(row["rounds"]) >= 3 and not row["ok"]
+    for runs in seen:
+        assert len(runs) == len(set(runs))
