@@ -122,11 +122,12 @@ class ResponseModel:
         levels = np.unique(s)
         means = np.array([y[s == v].mean(axis=0) for v in levels])
         counts = np.array([(s == v).sum() for v in levels], float)
-        resid = [y[s == v] - y[s == v].mean(axis=0) for v in levels if (s == v).sum() >= 2]
-        dof = sum(len(r) - 1 for r in resid)
+        # per level: the sum of squared deviations from its mean (0 for a level of one run)
+        ss = np.array([((y[s == v] - means[k]) ** 2).sum(axis=0) for k, v in enumerate(levels)])
+        dof = int((counts - 1).sum())
         self.scatter_dof = dof
         if dof > 0:
-            pooled = np.sqrt(sum((r ** 2).sum(axis=0) for r in resid) / dof)
+            pooled = np.sqrt(ss.sum(axis=0) / dof)
             self.scatter = np.maximum(pooled, np.asarray(scatter, float))
         else:
             self.scatter = np.asarray(scatter, float) * np.ones(y.shape[1])
@@ -134,9 +135,7 @@ class ResponseModel:
         # stood and slumped: heap heights 0.058 and 0.102 m at 5 kPa, 0.157 and 0.156 at 15), so
         # the level means' variances are each level's own, moderated toward the pooled one with
         # MODERATE_DOF prior degrees of freedom (a level of one run gets the pooled value).
-        pooled2 = self.scatter ** 2
-        self.level_var = np.array([(((y[s == v] - means[k]) ** 2).sum(axis=0) + MODERATE_DOF * pooled2)
-                                   / ((s == v).sum() - 1 + MODERATE_DOF) for k, v in enumerate(levels)])
+        self.level_var = (ss + MODERATE_DOF * self.scatter ** 2) / (counts - 1 + MODERATE_DOF)[:, None]
         self.degree = min(2, len(levels) - 1)
         self.range = (float(levels.min()), float(levels.max()))
         G = np.vander(levels - self.s0, self.degree + 1, increasing=True)
@@ -167,8 +166,7 @@ class ResponseModel:
         # (L - 3) parameters the level means spend more.
         self.piecewise = np.zeros(means.shape[1], bool)
         self.lack_of_fit = np.zeros(means.shape[1])        # of the quadratic; 0 below 4 levels
-        if len(levels) >= 4:
-            G = np.vander(levels - self.s0, 3, increasing=True)
+        if len(levels) >= 4:                              # degree 2: G is the quadratic's
             self.lack_of_fit = (counts[:, None] * (means - G @ self.coef) ** 2).sum(axis=0) / self.scatter ** 2
             self.piecewise = (self.lack_of_fit > 2 * (len(levels) - 3)) & ~self.banded
 
