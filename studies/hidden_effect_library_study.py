@@ -15,9 +15,10 @@ baseline's mu_r) on every observable of :data:`OBSERVABLES` of both tests at onc
 the model is rerun with the fitted strength and compared again. One plan serves all cases: the
 baseline and its candidates do not depend on the data. A case the first plan does not resolve
 gets up to :data:`ROUNDS` rounds, as a user would run them (:func:`next_level`): a
-``beyond_plan`` fit adds the level the diagnosis asks for; a ``match`` whose rerun fails adds the
-rerun's runs to the plan and a level that splits the plan segment the fit lies in; then the
-case is diagnosed again (``diagnosis_<case>_round<r>.json``).
+``beyond_plan`` fit adds the level the diagnosis asks for; after a ``match`` the diagnosis is
+told about its rerun (``scoria diagnose --rerun``, ``diagnosis_<case>_rerun.json``) and, if the
+rerun fails (``refine``), the rerun's runs join the plan with the level that splits the plan
+segment the fit lies in; then the case is diagnosed again (``diagnosis_<case>_round<r>.json``).
 
 Target (issue 15): ``match`` with the right effect in every library case, no ``match`` for the
 outside cases, the truth inside the stated 95 % interval, chi2/dof < 2 after the rerun. Prints
@@ -25,7 +26,6 @@ one table row per case (also OUT/summary.json). Simulations run SCORIA_LOOP_JOBS
 (default 2); finished runs are reused (resume). Runs under any Python 3; calls the scoria CLI.
 """
 import argparse
-import bisect
 import json
 import os
 import sys
@@ -89,12 +89,20 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
                    os.path.join(out, "history.jsonl"))
             with open(os.path.join(cj, "compare.json")) as fh:
                 row = judge(case, diag, json.load(fh)["chi2_per_dof"])
+            # the user's next step: the same diagnosis told about its rerun (match -> refine with
+            # the level to add when the rerun fails, scoria.diagnose.judge_rerun)
+            dj = os.path.join(out, f"diagnosis_{tag}_rerun.json")
+            scoria("diagnose", meas, "--baseline", *base, "--runs", *plan_runs, *added, "--out", dj,
+                   "--rerun", *fixed[0], *fixed[1], *candidate_args(CANDIDATES))
+            with open(dj) as fh:
+                diag = json.load(fh)
             # runs at the fitted strength: a plan level for free (once: a refit at the same
             # strength names the same folders, and a run counted twice would weigh double)
             added = list(dict.fromkeys(added + fixed[0] + fixed[1]))
-        level = next_level(diag, row.get("fixed_chi2_per_dof"))
+        level = next_level(diag)
         rounds.append({"round": r, "verdict": row["verdict"], "top": row["top"], "fitted": row["fitted"],
                        "interval_95": row["interval_95"], "rerun_chi2_per_dof": row.get("fixed_chi2_per_dof"),
+                       "verdict_after_rerun": diag["verdict"] if "rerun" in diag else None,
                        "added_level": level and f"{level[0]}={level[1]:.6g}"})
         if level is None or r == ROUNDS:
             break
@@ -107,39 +115,22 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
     return row
 
 
-def next_level(diag, rerun_chi2_per_dof=None):
+def next_level(diag):
     """(key, strength) of the plan level a user adds after this diagnosis, or None (done, or
-    nothing a new level can help: nothing_missing, not_in_library, cannot_tell_apart).
+    nothing a new level can help: match whose rerun passed, nothing_missing, not_in_library,
+    cannot_tell_apart): the ``next_level`` of a ``beyond_plan`` (past the plan) or a ``refine``
+    (a match whose rerun failed, ``scoria diagnose --rerun``: the level that splits the plan
+    segment the fit lies in, scoria.diagnose.refine_level).
 
-    ``beyond_plan``: the level the diagnosis asks for (``next_level``). ``match`` whose rerun
-    failed (chi2/dof >= RERUN_PASS): the middle of the plan segment (between the candidate's
-    ``levels`` and the rerun's strength, now a level too) that holds the middle of the fit's
-    1-sigma interval, i.e. the response between runs that the plan did not resolve (a threshold,
-    a saturation); None when that segment is narrower than 2 % of the plan's span (refined
-    enough: the miss is not the plan's).
-
-    >>> d = {"verdict": "match", "candidates": [{"key": "cohesion.strength", "strength": 12862,
-    ...      "interval": [10547, 14967], "levels": [0, 5000, 10000, 14967]}]}
-    >>> next_level(d, 3.26), next_level(d, 1.1), next_level(d)
-    (('cohesion.strength', 11431.0), None, None)
-    >>> next_level({"verdict": "beyond_plan", "next_level": 0.75,
-    ...             "candidates": [{"key": "twisting_resistance.eta_twist"}]})
-    ('twisting_resistance.eta_twist', 0.75)
+    >>> next_level({"verdict": "refine", "next_level": 9975.0, "candidates": [{"key": "cohesion.strength"}]})
+    ('cohesion.strength', 9975.0)
+    >>> next_level({"verdict": "match", "candidates": [{"key": "cohesion.strength"}]}) is None
+    True
     """
     top = diag["candidates"][0] if diag.get("candidates") else {}
-    if diag["verdict"] == "beyond_plan" and diag.get("next_level") is not None:
+    if diag["verdict"] in ("beyond_plan", "refine") and diag.get("next_level") is not None:
         return top["key"], float(diag["next_level"])
-    if diag["verdict"] != "match" or rerun_chi2_per_dof is None or rerun_chi2_per_dof < RERUN_PASS:
-        return None
-    levels = sorted(set(top.get("levels") or []) | {top["strength"]})
-    if len(levels) < 2:
-        return None
-    mid = 0.5 * (top["interval"][0] + top["interval"][1])
-    k = min(max(bisect.bisect_left(levels, mid) - 1, 0), len(levels) - 2)
-    lo, hi = levels[k], levels[k + 1]
-    if hi - lo < 0.02 * (levels[-1] - levels[0]):
-        return None
-    return top["key"], 0.5 * (lo + hi)
+    return None
 
 
 def judge(case, diag, fixed_chi2_per_dof=None):

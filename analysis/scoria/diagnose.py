@@ -41,6 +41,12 @@ P(chi^2_J > chi2_base) >= ``P_ACCEPT``. Verdicts:
   observable (measured or not) with the largest predicted difference over its sigma;
 * ``match``: exactly one candidate is acceptable (or the best beats the next acceptable one by
   more than ``DCHI2_DECISIVE``);
+* ``refine`` (only with a rerun, :func:`judge_rerun`, ``scoria diagnose --rerun``): the diagnosis
+  was a ``match``, but the runs made afterwards at the fitted strength (fresh seeds) fail the
+  measurements (``scoria compare``: p < 0.01): the response between the plan's levels is not what
+  the plan's runs made it (a threshold, seeds near one that stood or slumped), so the advice is a
+  plan level splitting the segment the fit lies in (``next_level``, :func:`refine_level`), with
+  the rerun's runs joining the plan;
 * ``beyond_plan``: as ``match``, but that candidate's best strength is the end of the searched
   range past the plan's strengths, with the plan's last strength outside its 1-sigma interval
   (``beyond_plan`` of the candidate; a physical bound of the strength does not count): the fit
@@ -487,6 +493,81 @@ def _separating(a, b, labels, sigma, extra, neutral):
     return best
 
 
+#: A plan segment narrower than this fraction of the plan's span is refined enough (refine_level).
+REFINE_MIN_SEGMENT = 0.02
+
+
+def refine_level(candidate, rerun_strength=None):
+    """The plan level that splits the segment the fit of ``candidate`` lies in, or None.
+
+    The levels are the candidate's plan ``levels`` and the strength of its rerun (default: the
+    fitted ``strength``, where a rerun is made), which stands for a plan level closer to it than
+    REFINE_MIN_SEGMENT (2 %) of the span (the same place: a fit on a plan level, whose rerun
+    failed, is not refined by splitting the sliver between the two); the segment is the one
+    holding the middle of the fit's 1-sigma ``interval``, the level its midpoint: between two
+    runs the plan did not resolve the response (a threshold), and the fit's runs, now a level,
+    bound the segment on one side. None when that segment is narrower than REFINE_MIN_SEGMENT of
+    the span: refined enough, the miss is not the plan's.
+
+    >>> c = {"strength": 14950.0, "interval": [14760.0, 15140.0], "levels": [0.0, 5000.0, 15000.0]}
+    >>> refine_level(c)
+    9975.0
+    >>> refine_level({"strength": 20.0, "interval": [9.95, 10.05], "levels": [0.0, 9.9, 10.05, 20.0]}) is None
+    True
+    """
+    import bisect
+    s = float(candidate["strength"] if rerun_strength is None else rerun_strength)
+    plan = [float(v) for v in candidate.get("levels") or []]
+    span = max(plan + [s]) - min(plan + [s])
+    levels = sorted({s} | {v for v in plan if abs(v - s) >= REFINE_MIN_SEGMENT * span})
+    if len(levels) < 2:
+        return None
+    mid = 0.5 * (candidate["interval"][0] + candidate["interval"][1])
+    k = min(max(bisect.bisect_left(levels, mid) - 1, 0), len(levels) - 2)
+    lo, hi = levels[k], levels[k + 1]
+    if hi - lo < REFINE_MIN_SEGMENT * (levels[-1] - levels[0]):
+        return None
+    return 0.5 * (lo + hi)
+
+
+def judge_rerun(result, rerun, strength):
+    """The diagnosis ``result`` after its rerun: ``rerun`` is ``scoria.compare.compare`` of the
+    runs made at ``strength`` of the top candidate against the measurements. Records
+    ``result["rerun"]``; a ``match`` whose rerun fails (p < P_FAIL of scoria.compare) becomes
+    ``refine`` with ``next_level`` (:func:`refine_level`, None: refined enough, the verdict then
+    stays ``match`` and the message says that its rerun fails). Returns ``result``.
+
+    >>> r = {"verdict": "match", "message": "m", "candidates": [{"candidate": "cohesion",
+    ...      "strength": 14950.0, "interval": [14550.0, 15330.0], "levels": [0.0, 5000.0, 15000.0]}]}
+    >>> judge_rerun(r, {"chi2_per_dof": 3.26, "p_value": 1e-4, "fails": True, "runs": ["a"]}, 14950.0)["verdict"]
+    'refine'
+    >>> r["next_level"]
+    9975.0
+    """
+    result["rerun"] = {"strength": float(strength), "chi2_per_dof": rerun["chi2_per_dof"],
+                       "p_value": rerun["p_value"], "fails": bool(rerun["fails"]), "runs": list(rerun["runs"])}
+    if result["verdict"] != "match":
+        return result
+    top = result["candidates"][0]
+    what = (f"its rerun at {strength:.4g} ({len(rerun['runs'])} runs) "
+            f"{'fails' if rerun['fails'] else 'passes'}: chi2/dof {rerun['chi2_per_dof']:.3g}, p = {rerun['p_value']:.2g}")
+    said = "; " + what
+    if not rerun["fails"]:
+        result["message"] += said
+        return result
+    nxt = refine_level(top, strength)
+    if nxt is None:
+        result["message"] += said + (" although the plan is refined to within "
+                                     f"{100 * REFINE_MIN_SEGMENT:g} % of its span there: the miss is not the plan's")
+        return result
+    result["verdict"] = "refine"
+    result["next_level"] = float(nxt)
+    result["message"] = (f"{top['candidate']} matched at {top['strength']:.4g}, but {what}: the plan's "
+                         f"runs did not resolve the response there; add a plan level at about {nxt:.4g}, "
+                         "join the rerun's runs to the plan (--runs) and diagnose again")
+    return result
+
+
 def as_json(result):
     """The diagnosis without internal objects (for ``diagnosis.json``)."""
     out = {k: v for k, v in result.items() if k not in ("candidates", "pairs")}
@@ -570,6 +651,34 @@ def _baseline_of(baseline_runs):
                 raise ScoriaInputError(f"--baseline: {r['dir']} and {group[0]['dir']} are different "
                                        f"models ({k}: {d[k]!r} vs {model_diff(group[0], r)[k]!r})")
     return first
+
+
+def rerun_strength(result, baseline_runs, rerun_runs, candidates=None):
+    """The strength of the top candidate of ``result`` that the runs ``rerun_runs`` were made at
+    (``scoria diagnose --rerun``); ScoriaInputError naming the first run that is not of that
+    candidate, or when they are at different strengths (more than POOL_LEVELS of the plan's span
+    apart)."""
+    from .candidates import candidates_of, default_candidates, model_diff
+    from .errors import ScoriaInputError
+    top = result["candidates"][0] if result["candidates"] else None
+    if top is None or top.get("kind") == "categorical":
+        raise ScoriaInputError("--rerun: the diagnosis has no candidate with a strength to rerun")
+    base_of = _baseline_of(baseline_runs)
+    cands = list(candidates) if candidates is not None else default_candidates(baseline_runs[0]["effects"])
+    strengths = []
+    for r in rerun_runs:
+        base = base_of.get((r["kind"], r["sample"]))
+        hits = candidates_of(model_diff(r, base), cands, base) if base is not None else []
+        s = [v for c, v in hits if c.name == top["candidate"]]
+        if not s:
+            raise ScoriaInputError(f"--rerun {r['dir']}: not a run of {top['candidate']} (the diagnosis's best "
+                                   "candidate) one change away from the baseline")
+        strengths.append(float(s[0]))
+    lo, hi = top["model"].range if "model" in top else (min(strengths), max(strengths))
+    if max(strengths) - min(strengths) > POOL_LEVELS * max(hi - lo, 1e-300):
+        raise ScoriaInputError(f"--rerun: the runs are at different strengths of {top['candidate']} "
+                               f"({min(strengths):.4g} to {max(strengths):.4g}): a rerun is one strength")
+    return float(np.mean(strengths))
 
 
 def _evidence(point_groups, base_terms, terms):

@@ -455,6 +455,27 @@ def test_diagnose_out_never_overwrites_a_user_file_or_table(tmp_path):
                   "diagnose_specimen.table", "not written by this scoria command")
 
 
+def test_diagnose_rerun_of_another_candidate_or_with_a_plan_is_refused(tmp_path):
+    """--rerun must be runs of the diagnosis's best candidate at one strength, with --runs."""
+    fx = {"rolling_resistance": {"mu_r": 0.6}}
+    base = [make_run(tmp_path / "runs", f"b{s}", values={"porosity": 0.40 + 0.001 * s}, effects=fx, seed=s)
+            for s in (1, 2)]
+    plan = [make_run(tmp_path / "runs", f"c{k:g}-{s}", values={"porosity": 0.40 + 0.03 * k / 1000 + 0.001 * s},
+                     effects={**fx, "cohesion": {"strength": k}}, seed=s) for s in (1, 2) for k in (500.0, 1000.0)]
+    walls = [make_run(tmp_path / "runs", f"w{s}", values={"porosity": 0.42}, effects={**fx, "wall_friction":
+                                                                                      {"mu_w": 0.35}}, seed=s)
+             for s in (1, 2)]
+    two = [make_run(tmp_path / "runs", f"r{k:g}", values={"porosity": 0.42},
+                    effects={**fx, "cohesion": {"strength": k}}, seed=9) for k in (600.0, 900.0)]
+    path = _measurements(tmp_path, [_porosity(value=0.4225, sigma=0.002)])
+    args = ["diagnose", path, "--baseline", *base, "--runs", *plan, "--candidate", "cohesion",
+            "--out", str(tmp_path / "d.json")]
+    check_refused(tmp_path, [*args, "--rerun", *walls], "--rerun", "not a run of cohesion")
+    check_refused(tmp_path, [*args, "--rerun", *two], "--rerun", "different strengths")
+    check_refused(tmp_path, ["diagnose", path, "--baseline", *base, "--plan", str(tmp_path / "p"),
+                             "--rerun", *walls], "--rerun", "not a plan")
+
+
 def test_from_runs_never_overwrites_an_input_or_a_hand_written_file(tmp_path):
     runs = [make_run(tmp_path / "runs", f"r{k}", values={"porosity": 0.40 + 0.01 * k}, seed=k) for k in range(2)]
     hand = tmp_path / "paper_copy.yaml"

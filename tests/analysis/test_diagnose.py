@@ -124,14 +124,20 @@ def _meas(tmp_path, n1, c1, sigma_n=0.005, sigma_c=0.05):
     return path
 
 
+def _noisy_runs(tmp_path, rng):
+    """run(name, effects, porosity, N_c, seed): a run folder with the seed noise of a small specimen."""
+    def run(name, fx, n, c, seed):
+        return make_run(tmp_path / "runs", name, values={"porosity": n + rng.normal(0, 0.002),
+                        "coordination_number": c + rng.normal(0, 0.02)}, effects=fx, seed=seed)
+    return run
+
+
 def test_plan_and_collect_from_run_folders(tmp_path):
     """The CLI on run folders: plan table rows, then collect runs whose effects differ by one."""
     rng = np.random.default_rng(3)
     base_fx = {"rolling_resistance": {"mu_r": 0.6}}
 
-    def run(name, fx, n, c, seed):
-        return make_run(tmp_path / "runs", name, values={"porosity": n + rng.normal(0, 0.002),
-                        "coordination_number": c + rng.normal(0, 0.02)}, effects=fx, seed=seed)
+    run = _noisy_runs(tmp_path, rng)
     baseline = [run(f"b{s}", base_fx, 0.40, 4.0, s) for s in (1, 2)]
     plan = []
     for s in (1, 2):
@@ -161,6 +167,43 @@ def test_plan_and_collect_from_run_folders(tmp_path):
     walls = [c for c in d["candidates"] if c["candidate"] == "wall_friction"][0]
     assert walls["neutral"] == 0.7                      # from the baseline's params walls.mu
     assert d["n_simulations"] == 2 + len(plan)
+
+
+def test_a_rerun_that_fails_turns_a_match_into_refine_with_the_level_to_add(tmp_path):
+    """--rerun: the runs made at the fitted strength are judged against the measurements. A
+    rerun that reproduces the data keeps the match; one that fails (a world whose response the
+    plan's two levels missed) turns it into `refine` with a level splitting the plan segment
+    the fit lies in (bad --rerun input: test_bad_inputs_analysis)."""
+    import json
+    rng = np.random.default_rng(5)
+    base_fx = {"rolling_resistance": {"mu_r": 0.6}}
+
+    run = _noisy_runs(tmp_path, rng)
+    baseline = [run(f"b{s}", base_fx, 0.40, 4.0, s) for s in (1, 2)]
+    plan = [run(f"coh{k:g}-{s}", {**base_fx, "cohesion": {"strength": k}}, 0.40 + 0.03 * k / 1000,
+                4.0 - 0.4 * k / 1000, s) for s in (1, 2) for k in (500.0, 1000.0)]
+    meas = _meas(tmp_path, 0.40 + 0.03 * 0.75, 4.0 - 0.4 * 0.75)
+    first = str(tmp_path / "first.json")
+    assert run_scoria("diagnose", meas, "--baseline", *baseline, "--runs", *plan, "--out", first,
+                      "--candidate", "cohesion").returncode == 0
+    top = json.load(open(first))["candidates"][0]
+    s_fit = round(top["strength"], 1)
+    good = [run(f"fit-ok-{s}", {**base_fx, "cohesion": {"strength": s_fit}}, 0.40 + 0.03 * 0.75,
+                4.0 - 0.4 * 0.75, 10 + s) for s in (1, 2, 3)]
+    bad = [run(f"fit-bad-{s}", {**base_fx, "cohesion": {"strength": s_fit}}, 0.46, 3.5, 10 + s)
+           for s in (1, 2, 3)]
+    out = str(tmp_path / "d.json")
+    args = ("diagnose", meas, "--baseline", *baseline, "--runs", *plan, "--candidate", "cohesion", "--out", out)
+    res = run_scoria(*args, "--rerun", *good)
+    assert res.returncode == 0, res.stderr
+    d = json.load(open(out))
+    assert d["verdict"] == "match" and not d["rerun"]["fails"] and "passes" in d["message"]
+    res = run_scoria(*args, "--rerun", *bad)
+    assert res.returncode == 0, res.stderr
+    d = json.load(open(out))
+    assert d["verdict"] == "refine" and d["rerun"]["fails"] and d["rerun"]["strength"] == pytest.approx(s_fit)
+    assert d["next_level"] in (pytest.approx(0.5 * (500 + s_fit)), pytest.approx(0.5 * (s_fit + 1000)))
+    assert "add a plan level at about" in res.stdout
 
 
 def test_warns_when_the_seed_scatter_rests_on_too_few_runs():

@@ -19,12 +19,25 @@ sys.path.insert(0, os.path.join(ROOT, "analysis"))
 
 import hidden_effect_library_study as study  # noqa: E402
 from scoria import candidates  # noqa: E402
+from scoria.diagnose import judge_rerun  # noqa: E402
 
 
 def _diag(verdict, name=None, key=None, strength=None, interval=None):
     cands = [] if name is None else [{"candidate": name, "key": key, "strength": strength,
                                       "interval_95": interval, "carried_by": "repose sample1"}]
-    return {"verdict": verdict, "baseline": {"chi2_per_dof": 7.0}, "candidates": cands}
+    return {"verdict": verdict, "message": verdict, "baseline": {"chi2_per_dof": 7.0}, "candidates": cands}
+
+
+def _told_of_its_rerun(out, last, chi2_per_dof, strength):
+    """What ``scoria diagnose ... --rerun`` writes: the last diagnosis judged by its rerun (the
+    real scoria.diagnose.judge_rerun; fails as scoria compare's p < 0.01 at 8 points)."""
+    from scoria.compare import p_value
+    with open(last) as fh:
+        d = json.load(fh)
+    p = p_value(8 * chi2_per_dof, 8)
+    judge_rerun(d, {"chi2_per_dof": chi2_per_dof, "p_value": p, "fails": p < 0.01, "runs": ["r"]}, strength)
+    with open(out, "w") as fh:
+        json.dump(d, fh)
 
 
 def test_docstring_examples():
@@ -76,21 +89,26 @@ def test_a_failed_rerun_refines_the_plan_and_diagnoses_again(tmp_path, monkeypat
     fits = iter([(14950.0, [14550.0, 15330.0], [0.0, 5000.0, 15000.0]),
                  (10200.0, [9000.0, 11500.0], [0.0, 5000.0, 10000.0, 14950.0, 15000.0])])
     reruns = iter([3.3, 1.1])
-    calls = []
+    calls, last, s_last = [], [None, None], [None]
 
     def fake_scoria(cmd, *args):
         out = args[args.index("--out") + 1]
         calls.append((cmd, args))
-        if cmd == "diagnose":
+        if cmd == "diagnose" and "--rerun" in args:
+            _told_of_its_rerun(out, last[0], last[1], s_last[0])
+        elif cmd == "diagnose":
             s, interval, levels = next(fits)
+            s_last[:] = [s]
             d = _diag("match", "cohesion", "cohesion.strength", s, [interval[0] - 500, interval[1] + 500])
             d["candidates"][0].update(interval=interval, levels=levels)
             with open(out, "w") as fh:
                 json.dump(d, fh)
+            last[:] = [out, None]
         elif cmd == "compare":
             os.makedirs(out, exist_ok=True)
+            last[1] = next(reruns)
             with open(os.path.join(out, "compare.json"), "w") as fh:
-                json.dump({"chi2_per_dof": next(reruns)}, fh)
+                json.dump({"chi2_per_dof": last[1]}, fh)
 
     made = []
 
@@ -106,7 +124,9 @@ def test_a_failed_rerun_refines_the_plan_and_diagnoses_again(tmp_path, monkeypat
     assert row["rounds"][0]["added_level"] == "cohesion.strength=9975" and row["rounds"][1]["added_level"] is None
     assert made == [(["cohesion.strength=1.495e+04"], study.MODEL_SEEDS), (["cohesion.strength=9975"], (1, 2)),
                     (["cohesion.strength=1.02e+04"], study.MODEL_SEEDS)]
-    second = [a for c, a in calls if c == "diagnose"][1]
+    diagnoses = [a for c, a in calls if c == "diagnose"]
+    assert ["--rerun" in a for a in diagnoses] == [False, True, False, True]   # each match told of its rerun
+    second = diagnoses[2]
     assert any("refine" in a and "cohesion-9975-repose-seed2" in a for a in second)
     assert any("fixed-cohesion-cohesion.strength=1.495e+04-specimen-s4" in a for a in second)
 
@@ -117,9 +137,14 @@ def test_a_refit_at_the_same_strength_does_not_count_its_runs_twice(tmp_path, mo
     fit = (14950.0, [14550.0, 15330.0], [0.0, 5000.0, 15000.0])
     seen = []
 
+    last = [None]
+
     def fake_scoria(cmd, *args):
         out = args[args.index("--out") + 1]
-        if cmd == "diagnose":
+        if cmd == "diagnose" and "--rerun" in args:
+            _told_of_its_rerun(out, last[0], 3.0, fit[0])
+        elif cmd == "diagnose":
+            last[0] = out
             seen.append(args[args.index("--runs") + 1:args.index("--out")])
             d = _diag("match", "cohesion", "cohesion.strength", fit[0], fit[1])
             d["candidates"][0].update(interval=fit[1], levels=fit[2])

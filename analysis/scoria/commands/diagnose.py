@@ -3,7 +3,10 @@
 --plan writes the yade-batch tables of the fingerprint runs (baseline + each candidate effect at
 two or more strengths, at the baseline's seeds); run them with ``./run_all.sh batch TABLE``, then
 the same command with ``--runs`` (or ``--runs-from runs/<table name>``) collects them and ranks
-the candidates (see scoria.diagnose).
+the candidates (see scoria.diagnose). After a ``match``, rerun the model at the fitted strength
+with fresh seeds and give those runs as ``--rerun``: if they fail the measurements the verdict
+becomes ``refine`` with the plan level to add (then diagnose again with the rerun's runs and the
+new level's in ``--runs``).
 """
 import glob
 import os
@@ -12,7 +15,8 @@ import re
 from ..atomic import write_json, write_text
 from ..runs import load_all
 from ..candidates import check_candidates, default_candidates, parse_candidate, plan_tables
-from ..diagnose import LIBRARY, as_json, diagnose_runs
+from ..compare import compare
+from ..diagnose import LIBRARY, as_json, diagnose_runs, judge_rerun, rerun_strength
 from ..text import diagnosis_lines
 from ..errors import ScoriaInputError
 from ._shared import add_only_argument, measurements_of
@@ -39,6 +43,10 @@ def register(sub):
     p.add_argument("--runs", nargs="*", default=[], metavar="RUN_DIR", help="the plan's runs (collect)")
     p.add_argument("--runs-from", action="append", default=[], metavar="DIR",
                    help="collect every run folder (with meta.yaml) below DIR")
+    p.add_argument("--rerun", nargs="+", default=[], metavar="RUN_DIR",
+                   help="runs made after this diagnosis at its best candidate's fitted strength (fresh seeds, "
+                        "both tests): compared with the measurements; if they fail, a match becomes `refine` with "
+                        "the next plan level (scoria.diagnose.judge_rerun)")
     p.add_argument("--out", default=default_output("diagnose"),
                    help="diagnosis JSON (default ./diagnosis.json); an existing file is replaced only if it "
                         "is an earlier diagnosis")
@@ -72,7 +80,7 @@ def _check_outputs(args, inputs):
 
 
 def run(args):
-    inputs = [args.measurements, *args.baseline, *args.runs, *args.runs_from]
+    inputs = [args.measurements, *args.baseline, *args.runs, *args.runs_from, *args.rerun]
     for text in args.candidate:                                  # a bad --candidate: before any work
         parse_candidate(text)
     _check_outputs(args, inputs)
@@ -80,6 +88,9 @@ def run(args):
     baseline = load_all(args.baseline)
     cands = _candidates(args, baseline[0]["effects"])
     check_candidates(cands, baseline)
+    if args.plan and args.rerun:
+        raise ScoriaInputError("--rerun: judges a diagnosis (with --runs), not a plan (--plan)")
+    rerun = load_all(args.rerun) if args.rerun else []
     if args.plan:
         tables, total = plan_tables(obs, baseline, cands, args.seeds)
         for test, text in tables.items():
@@ -100,6 +111,9 @@ def run(args):
         raise ScoriaInputError("give --plan DIR to write the runs needed, or --runs/--runs-from to collect them")
     plan = load_all(dirs)
     result = diagnose_runs(obs, baseline, plan, candidates=cands)
+    if rerun:
+        strength = rerun_strength(result, baseline, rerun, cands)       # bad --rerun: before writing
+        judge_rerun(result, compare(obs, rerun), strength)
     for line in diagnosis_lines(result):
         print(line)
     if result["ignored"]:
