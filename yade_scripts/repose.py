@@ -72,9 +72,14 @@ def grain_top():
     return max(b.state.pos[2] + b.shape.radius for b in cylinder.grain_spheres())
 
 
+#: The lift is cut into this many equal parts of its distance for the vessel's drag profile.
+LIFT_DRAG_BINS = 10
+
+
 def lift(params, rep, state, ckpt):
     """Raise the cylinder by state['lift_distance'] at the lift speed (progress, checkpoints)."""
     from yade import O
+    from scene.builder import GRAVITY
     from scene.runner import StageRunner
     engine = [e for e in O.engines if e.label == "lift"][0]
     engine.dead = False
@@ -87,8 +92,18 @@ def lift(params, rep, state, ckpt):
         left = (1.0 - done) * dist / speed / O.dt / max(runner.steps_per_s(), 1e-9)
         return (f"{100 * done:.0f} % lifted, step {O.iter}, t = {O.time:.4g} s, "
                 f"{runner.steps_per_s():.0f} steps/s, ~{left:.0f} s left")
+    # The vessel's drag: the grains' vertical force on the rising cylinder (friction on its wall,
+    # a load cell's reading), sampled every 50 steps and averaged per tenth of the lift; the
+    # wall friction acts there at its limit (the wall slides past the grains), unlike in a
+    # settled deposit, where it is mobilised only as far as the packing happened to settle.
+    drag = state.setdefault("lift_drag", {"bins": LIFT_DRAG_BINS, "sum_n": [0.0] * LIFT_DRAG_BINS,
+                                          "samples": [0] * LIFT_DRAG_BINS,
+                                          "weight_n": cylinder.grain_mass() * abs(GRAVITY[2])})
     while O.bodies[cyl0].state.pos[2] - z0 < dist:
-        runner.run(200)
+        runner.run(50)
+        k = min(int(LIFT_DRAG_BINS * (O.bodies[cyl0].state.pos[2] - z0) / dist), LIFT_DRAG_BINS - 1)
+        drag["sum_n"][k] -= sum(O.forces.f(i)[2] for i in state["cyl_ids"])   # down on the cylinder: > 0
+        drag["samples"][k] += 1
         runner.progress_if_due(progress)
         runner.checkpoint_if_due()
     engine.dead = True
@@ -174,6 +189,7 @@ def main():
             "segments": rep["segments"], "fill_height_target": rep["fill_height"],
             "fill_top": float(state["fill_top"]), "lift_speed": rep["lift_speed"],
             "lift_distance": float(state["lift_distance"]), "lift_time": float(state["lift_time"]),
+            "lift_drag": state.get("lift_drag"),
             "settle_time": float(O.time - state["settle_t0"]),
             "floor": "smooth fixed box, top face z = 0, wall material: friction atan(walls.mu), "
                      "rolling resistance as the grains (rolling_resistance effect)",

@@ -38,6 +38,9 @@ SCALARS = {
     "heap_base_diameter": ("m", None),
     # heap height / the filled column's height (1 - the slump ratio): ~1 when the column stood
     "height_retained": ("1", None),
+    # the grains' mean downward force on the rising cylinder over their weight, first 30 % of the
+    # lift (scoria.repose.lift_drag): the wall friction at its limit
+    "cylinder_drag_fraction": ("1", None),
     # A model input rather than an output: compared with the grain density the run used
     # (meta.yaml params material.density / 1000 kg/m^3), a check that the model matches the lab.
     "Gs": ("1", None),
@@ -64,7 +67,7 @@ VALUE_RANGES = {
     "psd_mean_over_dmax": (0.0, None), "psd_median_over_dmax": (0.0, None),
     "cmc_edge_over_dmax": (0.0, None), "S3": (0.0, None), "sigma_n_empirical": (0.0, None),
     "angle_of_repose_deg": (0.0, 90.0), "heap_height": (0.0, None), "heap_base_diameter": (0.0, None),
-    "height_retained": (0.0, None), "Gs": (0.0, None), "gamma_alpha": (0.0, None), "gsd": (0.0, 100.0),
+    "height_retained": (0.0, None), "cylinder_drag_fraction": (None, None), "Gs": (0.0, None), "gamma_alpha": (0.0, None), "gsd": (0.0, 100.0),
     "homogeneity": (0.0, None),
     "psd": (0.0, 1.0), "intrusion": (0.0, 1.0),
     "rattler_fraction": (0.0, 1.0), "rattler_fraction_all": (0.0, 1.0), "porosity_lower_half": (0.0, 1.0),

@@ -288,6 +288,44 @@ def synthetic_cone(angle_deg, base_radius, grain_radius, seed=0, spread=0.3, flo
     return c, r[inside]
 
 
+def lift_drag(drag, where="meta.yaml"):
+    """The vessel's drag from meta.yaml ``repose.lift_drag`` (written by the lift since
+    2026-12-24; {} for older runs): ``lift_drag_profile``, the grains' mean downward force on the
+    rising cylinder over the grains' weight in each of the lift's ``bins`` equal parts of its
+    distance, and the observable ``cylinder_drag_fraction``, its mean over the first
+    DRAG_LIFT_SHARE (30 %) of the lift, where the whole column still fills the vessel. The drag is
+    the wall friction at its limit (the wall slides past the grains): what a load cell under the
+    lifting arm reads.
+
+    >>> d = lift_drag({"bins": 10, "weight_n": 2.0, "samples": [2] * 10,
+    ...                "sum_n": [0.8, 0.6, 0.4, 0.2, 0, 0, 0, 0, 0, 0]})
+    >>> round(d["cylinder_drag_fraction"], 4), d["lift_drag_profile"][:2]
+    (0.15, [0.2, 0.15])
+    """
+    if drag is None:
+        return {}
+    try:
+        bins, w = int(drag["bins"]), float(drag["weight_n"])
+        sums = np.asarray(drag["sum_n"], float)
+        n = np.asarray(drag["samples"], float)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ScoriaInputError(f"{where}: bad 'repose.lift_drag' ({exc})") from None
+    if bins < 1 or sums.shape != (bins,) or n.shape != (bins,) or not w > 0 or not np.isfinite(sums).all():
+        raise ScoriaInputError(f"{where}: 'repose.lift_drag' needs 'bins' >= 1, 'sum_n' and 'samples' "
+                               "of that length and a positive 'weight_n'")
+    first = slice(0, max(1, int(round(DRAG_LIFT_SHARE * bins))))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        profile = sums / n / w
+    out = {"lift_drag_profile": [float(v) if np.isfinite(v) else None for v in profile]}
+    if n[first].sum() > 0:
+        out["cylinder_drag_fraction"] = float(sums[first].sum() / n[first].sum() / w)
+    return out
+
+
+#: The share of the lift (from its start) over which ``cylinder_drag_fraction`` is averaged.
+DRAG_LIFT_SHARE = 0.3
+
+
 def measure_run(run_dir, n_sectors=8, spheres=None):
     """Angle of repose of an exported repose run folder (``spheres.txt`` + ``meta.yaml``);
     ``spheres`` = ``(centres, radii)`` already read from its spheres.txt (else read here).
@@ -344,6 +382,7 @@ def measure_run(run_dir, n_sectors=8, spheres=None):
         res["fill_height"] = float(top - floor_z)
         res["height_retained"] = float(res["heap_height"] / (top - floor_z))
         res["column_stood"] = bool(res["height_retained"] >= COLUMN_STOOD)
+    res.update(lift_drag(rep.get("lift_drag"), meta_path))
     res["name"] = str(meta.get("name") or os.path.basename(os.path.normpath(os.path.abspath(run_dir))))
     res["sample"] = meta.get("sample")
     res["run_dir"] = run_dir

@@ -9,7 +9,8 @@ import pytest
 import yaml
 
 from scoria.cli import main
-from scoria.repose import angle_of_repose, synthetic_cone
+from scoria.errors import ScoriaInputError
+from scoria.repose import angle_of_repose, measure_run, synthetic_cone
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -169,3 +170,26 @@ def test_a_column_that_stood_is_flagged_not_read_as_a_heap(tmp_path, capsys):
     assert "column STOOD" in capsys.readouterr().out
     stood = json.loads((tmp_path / "column" / "repose" / "analysis.json").read_text())
     assert stood["column_stood"] is True and stood["height_retained"] > 0.95
+
+
+def test_the_vessels_drag_is_read_from_meta_and_a_bad_record_is_refused(tmp_path):
+    """meta.yaml repose.lift_drag (the lift's force samples per tenth of its distance) gives
+    cylinder_drag_fraction, the mean over the first 30 % over the weight; a run without it (older
+    code) has none; a record of the wrong length is refused naming the field."""
+    c, r = synthetic_cone(31.0, 0.1, 0.0015, seed=6, floor_z=0.0)
+    meta = {"format_version": 1, "kind": "repose", "name": "heap", "sample": "sample1",
+            "repose": {"floor_z": 0.0, "axis_xy": [0.0, 0.0]}}
+    _write_run(tmp_path / "old", c, r, meta)
+    assert main(["repose", str(tmp_path / "old")]) == 0
+    assert "cylinder_drag_fraction" not in json.loads((tmp_path / "old" / "repose" / "analysis.json").read_text())
+    meta["repose"]["lift_drag"] = {"bins": 10, "weight_n": 4.0, "samples": [3] * 10,
+                                   "sum_n": [3.0, 2.4, 1.2] + [0.0] * 7}
+    _write_run(tmp_path / "new", c, r, meta)
+    assert main(["repose", str(tmp_path / "new")]) == 0
+    res = json.loads((tmp_path / "new" / "repose" / "analysis.json").read_text())
+    assert res["cylinder_drag_fraction"] == pytest.approx((3.0 + 2.4 + 1.2) / 9 / 4.0)
+    assert res["lift_drag_profile"][0] == pytest.approx(0.25) and len(res["lift_drag_profile"]) == 10
+    meta["repose"]["lift_drag"]["sum_n"] = [1.0, 2.0]
+    _write_run(tmp_path / "bad", c, r, meta)
+    with pytest.raises(ScoriaInputError, match="repose.lift_drag"):
+        measure_run(str(tmp_path / "bad"))

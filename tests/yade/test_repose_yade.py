@@ -155,6 +155,9 @@ def test_heaps_are_at_rest_and_exported_per_contract(trio):
             assert (run / name).stat().st_size > 0, name
         assert not (run / "heap.png").exists()       # drawn by `scoria repose`, not by the export
         assert res["run"]["mu_r"] == pytest.approx(mu_r)
+        # the grains pull the rising vessel down (wall friction), by less than their weight (more
+        # would have lifted the column with it)
+        assert 0.0 < res["cylinder_drag_fraction"] < 1.0
 
 
 @pytest.mark.yade
