@@ -674,7 +674,7 @@ def rerun_strength(result, baseline_runs, rerun_runs, candidates=None):
             raise ScoriaInputError(f"--rerun {r['dir']}: not a run of {top['candidate']} (the diagnosis's best "
                                    "candidate) one change away from the baseline")
         strengths.append(float(s[0]))
-    lo, hi = top["model"].range if "model" in top else (min(strengths), max(strengths))
+    lo, hi = top["model"].range
     if max(strengths) - min(strengths) > POOL_LEVELS * max(hi - lo, 1e-300):
         raise ScoriaInputError(f"--rerun: the runs are at different strengths of {top['candidate']} "
                                f"({min(strengths):.4g} to {max(strengths):.4g}): a rerun is one strength")

@@ -81,6 +81,8 @@ def _check_outputs(args, inputs):
 
 def run(args):
     inputs = [args.measurements, *args.baseline, *args.runs, *args.runs_from, *args.rerun]
+    if args.plan and args.rerun:
+        raise ScoriaInputError("--rerun: judges a diagnosis (with --runs), not a plan (--plan)")
     for text in args.candidate:                                  # a bad --candidate: before any work
         parse_candidate(text)
     _check_outputs(args, inputs)
@@ -88,8 +90,6 @@ def run(args):
     baseline = load_all(args.baseline)
     cands = _candidates(args, baseline[0]["effects"])
     check_candidates(cands, baseline)
-    if args.plan and args.rerun:
-        raise ScoriaInputError("--rerun: judges a diagnosis (with --runs), not a plan (--plan)")
     rerun = load_all(args.rerun) if args.rerun else []
     if args.plan:
         tables, total = plan_tables(obs, baseline, cands, args.seeds)
