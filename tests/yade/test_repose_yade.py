@@ -156,7 +156,8 @@ def test_heaps_are_at_rest_and_exported_per_contract(trio):
         assert not (run / "heap.png").exists()       # drawn by `scoria repose`, not by the export
         assert res["run"]["mu_r"] == pytest.approx(mu_r)
         # the grains pull the rising vessel down (wall friction), by less than their weight (more
-        # would have lifted the column with it)
+        # would have lifted the column with it); measured 0.17-0.34 over 16 smoke heaps at x 300
+        # (seeds 1-8, walls 0.7 and 0.5) and 0.25 at x 3000 (seed 1): a physical bound, not a path
         assert 0.0 < res["cylinder_drag_fraction"] < 1.0
 
 
