@@ -19,6 +19,8 @@ gets up to :data:`ROUNDS` rounds, as a user would run them (:func:`next_level`):
 told about its rerun (``scoria diagnose --rerun``, ``diagnosis_<case>_rerun.json``) and, if the
 rerun fails (``refine``), the rerun's runs join the plan with the level that splits the plan
 segment the fit lies in; then the case is diagnosed again (``diagnosis_<case>_round<r>.json``).
+A borderline ``not_in_library`` (``rerun_advised``) is rerun the same way; if its rerun passes
+(``refine`` without a level) the rerun's runs join the plan and the case is diagnosed again.
 
 Target (issue 15): ``match`` with the right effect in every library case, no ``match`` for the
 outside cases, the truth inside the stated 95 % interval, chi2/dof < 2 after the rerun. Prints
@@ -81,7 +83,9 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
         with open(dj) as fh:
             diag = json.load(fh)
         row = judge(case, diag)
-        if row["verdict"] == "match" and row["top"]:
+        # a match, or a borderline not_in_library (its best candidate fits inside the plan at
+        # p >= 0.001, scoria.diagnose.P_BORDERLINE): the user reruns the model there
+        if (row["verdict"] == "match" or diag.get("rerun_advised")) and row["top"]:
             fit = f"{row['key']}={row['fitted']:.4g}"
             fixed = both_tests(_named(runs, f"fixed-{case}-{fit}"), [fit], MODEL_SEEDS, profile, repose_profile)
             cj = os.path.join(out, f"compare_fixed_{tag}")
@@ -100,12 +104,17 @@ def run_case(case, out, base, plan_runs, profile, repose_profile):
             # strength names the same folders, and a run counted twice would weigh double)
             added = list(dict.fromkeys(added + fixed[0] + fixed[1]))
         level = next_level(diag)
+        # refine without a level (a borderline fit whose rerun passed): the rerun's runs, joined
+        # above, are the level, and the case is diagnosed again with them
+        again = level is not None or diag["verdict"] == "refine"
         rounds.append({"round": r, "verdict": row["verdict"], "top": row["top"], "fitted": row["fitted"],
                        "interval_95": row["interval_95"], "rerun_chi2_per_dof": row.get("fixed_chi2_per_dof"),
                        "verdict_after_rerun": diag["verdict"] if "rerun" in diag else None,
                        "added_level": level and f"{level[0]}={level[1]:.6g}"})
-        if level is None or r == ROUNDS:
+        if not again or r == ROUNDS:
             break
+        if level is None:
+            continue
         name = f"{row['top']}-{level[1]:.6g}"
         more = both_tests(lambda test, s, name=name: os.path.join(runs, "refine", f"{name}-{test}-seed{s}"),
                           [f"{level[0]}={level[1]:.6g}"], [int(s) for s in PLAN_SEEDS.split(",")],

@@ -35,7 +35,9 @@ envelope where chi2_c(s) <= chi2_c(s*) + 4. A fit is *acceptable* when P(chi^2_{
 P(chi^2_J > chi2_base) >= ``P_ACCEPT``. Verdicts:
 
 * ``nothing_missing``: the baseline is acceptable;
-* ``not_in_library``: the baseline fails and no candidate is acceptable;
+* ``not_in_library``: the baseline fails and no candidate is acceptable; when the best one fits
+  inside its plan's levels with p >= ``P_BORDERLINE`` (0.001) it is borderline and
+  ``rerun_advised`` names it and its strength: the plan's 2 seeds a level may be what misses;
 * ``cannot_tell_apart``: two candidates are acceptable and their best chi^2 differ by less than
   ``DCHI2_DECISIVE`` (4, i.e. ~2 sigma); the measurement that would separate them is the
   observable (measured or not) with the largest predicted difference over its sigma;
@@ -46,7 +48,8 @@ P(chi^2_J > chi2_base) >= ``P_ACCEPT``. Verdicts:
   measurements (``scoria compare``: p < 0.01): the response between the plan's levels is not what
   the plan's runs made it (a threshold, seeds near one that stood or slumped), so the advice is a
   plan level splitting the segment the fit lies in (``next_level``, :func:`refine_level`), with
-  the rerun's runs joining the plan;
+  the rerun's runs joining the plan. Or the diagnosis was a borderline ``not_in_library`` and its
+  rerun passes: the rerun's runs join the plan as its new level (``next_level`` None);
 * ``beyond_plan``: as ``match``, but that candidate's best strength is the end of the searched
   range past the plan's strengths, with the plan's last strength outside its 1-sigma interval
   (``beyond_plan`` of the candidate; a physical bound of the strength does not count): the fit
@@ -74,6 +77,10 @@ from .candidates import (EFFECTS, LIBRARY, PARAM_RANGES, Candidate, neutral_stre
                          parse_candidate, plan_tables)
 
 P_ACCEPT = 0.01
+#: A ``not_in_library`` whose best candidate fits inside its plan with p at least this is
+#: borderline (``rerun_advised``): a rerun at its strength tests that hypothesis with fresh seeds
+#: instead of the plan's interpolated response (2 seeds a level), see :func:`judge_rerun`.
+P_BORDERLINE = 1e-3
 DCHI2_DECISIVE = 4.0
 GRID_POINTS = 801
 EXTRAPOLATE = 0.25
@@ -414,13 +421,18 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
     elif not good:
         best = results[0] if results else None
         out["verdict"] = "not_in_library"
+        if best and _borderline(best):
+            out["rerun_advised"] = {"candidate": best["candidate"], "strength": float(best["strength"])}
         out["message"] = ("no candidate explains the misfit: the missing effect is not in the library "
                           f"(acceptable means p >= {P_ACCEPT} for chi2 with J-1 = {J - 1} dof"
                           + (f"; best is {best['candidate']} with chi2/dof = {best['chi2_per_dof']:.3g},"
                              f" p = {best['p_value']:.2g})" if best else ")")
                           + (f"; its best strength, {best['strength']:.4g}, is where the search stopped past "
                              "the plan's strengths: a plan level beyond it may explain the misfit"
-                             if best and best.get("beyond_plan") else ""))
+                             if best and best.get("beyond_plan") else "")
+                          + (f"; that is borderline (p >= {P_BORDERLINE:g}, inside the plan): rerun the "
+                             f"model at {best['strength']:.4g} with fresh seeds and give the runs as --rerun"
+                             if out.get("rerun_advised") else ""))
     elif len(good) >= 2 and good[1]["chi2"] - good[0]["chi2"] < DCHI2_DECISIVE:
         a, b = good[0], good[1]
         d0 = (a["prediction"] - b_mean) / sigma
@@ -462,6 +474,21 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
                           + f" (chi2/dof {chi2_base / J:.3g} -> {a['chi2_per_dof']:.3g}, "
                           f"p = {a['p_value']:.2g})")
     return out
+
+
+def _borderline(best):
+    """True when the best candidate of a ``not_in_library`` deserves a rerun: a strength (not an
+    on/off switch) inside the plan's levels, not at the search's edge past them, and p >=
+    P_BORDERLINE. Its misfit may then be the plan's (few seeds a level), not the physics'.
+
+    >>> b = {"mode": "anchored", "beyond_plan": False, "strength": 0.838, "p_value": 0.002,
+    ...      "levels": [0.81, 0.9, 1.0]}
+    >>> _borderline(b), _borderline({**b, "p_value": 1e-4}), _borderline({**b, "strength": 0.7})
+    (True, False, False)
+    """
+    levels = best.get("levels") or []
+    return (best.get("mode") != "categorical" and not best.get("beyond_plan") and len(levels) >= 2
+            and min(levels) <= best["strength"] <= max(levels) and best["p_value"] >= P_BORDERLINE)
 
 
 def _separating(a, b, labels, sigma, extra, neutral):
@@ -535,7 +562,10 @@ def judge_rerun(result, rerun, strength):
     runs made at ``strength`` of the top candidate against the measurements. Records
     ``result["rerun"]``; a ``match`` whose rerun fails (p < P_FAIL of scoria.compare) becomes
     ``refine`` with ``next_level`` (:func:`refine_level`, None: refined enough, the verdict then
-    stays ``match`` and the message says that its rerun fails). Returns ``result``.
+    stays ``match`` and the message says that its rerun fails). A borderline ``not_in_library``
+    (``rerun_advised``) whose rerun passes becomes ``refine`` with ``next_level`` None: the
+    rerun's runs are the level to add (the fresh seeds fit where the plan's interpolation did
+    not); one whose rerun fails stays ``not_in_library``. Returns ``result``.
 
     >>> r = {"verdict": "match", "message": "m", "candidates": [{"candidate": "cohesion",
     ...      "strength": 14950.0, "interval": [14550.0, 15330.0], "levels": [0.0, 5000.0, 15000.0]}]}
@@ -543,15 +573,31 @@ def judge_rerun(result, rerun, strength):
     'refine'
     >>> r["next_level"]
     9975.0
+    >>> b = {"verdict": "not_in_library", "message": "m", "rerun_advised": {"candidate": "clumps"},
+    ...      "candidates": [{"candidate": "clumps", "strength": 0.838, "p_value": 0.002}]}
+    >>> judge_rerun(b, {"chi2_per_dof": 1.2, "p_value": 0.3, "fails": False, "runs": ["a"]}, 0.838)["verdict"]
+    'refine'
+    >>> b["next_level"] is None
+    True
     """
     result["rerun"] = {"strength": float(strength), "chi2_per_dof": rerun["chi2_per_dof"],
                        "p_value": rerun["p_value"], "fails": bool(rerun["fails"]), "runs": list(rerun["runs"])}
-    if result["verdict"] != "match":
-        return result
-    top = result["candidates"][0]
+    top = result["candidates"][0] if result.get("candidates") else None
     what = (f"its rerun at {strength:.4g} ({len(rerun['runs'])} runs) "
             f"{'fails' if rerun['fails'] else 'passes'}: chi2/dof {rerun['chi2_per_dof']:.3g}, p = {rerun['p_value']:.2g}")
     said = "; " + what
+    if result["verdict"] == "not_in_library" and result.get("rerun_advised"):
+        if rerun["fails"]:
+            result["message"] += said + ": the misfit is not the plan's, not_in_library stands"
+            return result
+        result["verdict"] = "refine"
+        result["next_level"] = None
+        result["message"] = (f"{top['candidate']} was borderline at {top['strength']:.4g} (p = "
+                             f"{top['p_value']:.2g}), but {what}: the plan's runs did not resolve the response "
+                             "there; join the rerun's runs to the plan (--runs) and diagnose again")
+        return result
+    if result["verdict"] != "match":
+        return result
     if not rerun["fails"]:
         result["message"] += said
         return result

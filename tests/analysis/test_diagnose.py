@@ -132,6 +132,18 @@ def _noisy_runs(tmp_path, rng):
     return run
 
 
+def _cohesion_plan(tmp_path, seed):
+    """(run, baseline effects, 2 baseline runs, plan runs of cohesion at 0.5 and 1 kPa, 2 seeds):
+    a world where cohesion raises the porosity by 0.03 and lowers N_c by 0.4 per kPa."""
+    rng = np.random.default_rng(seed)
+    base_fx = {"rolling_resistance": {"mu_r": 0.6}}
+    run = _noisy_runs(tmp_path, rng)
+    baseline = [run(f"b{s}", base_fx, 0.40, 4.0, s) for s in (1, 2)]
+    plan = [run(f"coh{k:g}-{s}", {**base_fx, "cohesion": {"strength": k}}, 0.40 + 0.03 * k / 1000,
+                4.0 - 0.4 * k / 1000, s) for s in (1, 2) for k in (500.0, 1000.0)]
+    return run, base_fx, baseline, plan
+
+
 def test_plan_and_collect_from_run_folders(tmp_path):
     """The CLI on run folders: plan table rows, then collect runs whose effects differ by one."""
     rng = np.random.default_rng(3)
@@ -175,13 +187,7 @@ def test_a_rerun_that_fails_turns_a_match_into_refine_with_the_level_to_add(tmp_
     plan's two levels missed) turns it into `refine` with a level splitting the plan segment
     the fit lies in (bad --rerun input: test_bad_inputs_analysis)."""
     import json
-    rng = np.random.default_rng(5)
-    base_fx = {"rolling_resistance": {"mu_r": 0.6}}
-
-    run = _noisy_runs(tmp_path, rng)
-    baseline = [run(f"b{s}", base_fx, 0.40, 4.0, s) for s in (1, 2)]
-    plan = [run(f"coh{k:g}-{s}", {**base_fx, "cohesion": {"strength": k}}, 0.40 + 0.03 * k / 1000,
-                4.0 - 0.4 * k / 1000, s) for s in (1, 2) for k in (500.0, 1000.0)]
+    run, base_fx, baseline, plan = _cohesion_plan(tmp_path, 5)
     meas = _meas(tmp_path, 0.40 + 0.03 * 0.75, 4.0 - 0.4 * 0.75)
     first = str(tmp_path / "first.json")
     assert run_scoria("diagnose", meas, "--baseline", *baseline, "--runs", *plan, "--out", first,
@@ -204,6 +210,45 @@ def test_a_rerun_that_fails_turns_a_match_into_refine_with_the_level_to_add(tmp_
     assert d["verdict"] == "refine" and d["rerun"]["fails"] and d["rerun"]["strength"] == pytest.approx(s_fit)
     assert d["next_level"] in (pytest.approx(0.5 * (500 + s_fit)), pytest.approx(0.5 * (s_fit + 1000)))
     assert "add a plan level at about" in res.stdout
+
+
+def test_a_borderline_not_in_library_asks_for_a_rerun_and_refines_when_it_passes(tmp_path):
+    """A world whose response the plan's two levels interpolate wrongly between them: the best
+    candidate fits inside its plan but only at p 0.001-0.01, so the diagnosis says not_in_library
+    with `rerun_advised`. A rerun that reproduces the data turns it into `refine` without a level
+    (the rerun's runs are the level), and with them joined to the plan the diagnosis matches; a
+    rerun that fails leaves not_in_library standing."""
+    import json
+    run, base_fx, baseline, plan = _cohesion_plan(tmp_path, 7)
+    # the world: off the plan's line between its levels, across it (no strength trades the miss)
+    off = 0.28                  # p 0.0035 (0.25: 0.0097, 0.30: 0.0021)
+    world = (0.40 + 0.03 * 0.75 + 0.04 * off, 4.0 - 0.4 * 0.75 + 0.3 * off)
+    meas = _meas(tmp_path, *world)
+    out = str(tmp_path / "d.json")
+    args = ("diagnose", meas, "--baseline", *baseline, "--candidate", "cohesion", "--out", out)
+    res = run_scoria(*args, "--runs", *plan)
+    assert res.returncode == 0, res.stderr
+    d = json.load(open(out))
+    top = d["candidates"][0]
+    assert d["verdict"] == "not_in_library" and 1e-3 <= top["p_value"] < 1e-2, (d["verdict"], top["p_value"])
+    assert d["rerun_advised"] == {"candidate": "cohesion", "strength": top["strength"]}
+    assert "rerun the model at" in res.stdout
+    s_fit = round(top["strength"], 1)
+    good = [run(f"fit-ok-{s}", {**base_fx, "cohesion": {"strength": s_fit}}, *world, 10 + s) for s in (1, 2, 3)]
+    bad = [run(f"fit-bad-{s}", {**base_fx, "cohesion": {"strength": s_fit}}, 0.46, 3.5, 10 + s) for s in (1, 2, 3)]
+    res = run_scoria(*args, "--runs", *plan, "--rerun", *bad)
+    assert res.returncode == 0, res.stderr
+    d = json.load(open(out))
+    assert d["verdict"] == "not_in_library" and d["rerun"]["fails"] and "stands" in d["message"]
+    res = run_scoria(*args, "--runs", *plan, "--rerun", *good)
+    assert res.returncode == 0, res.stderr
+    d = json.load(open(out))
+    assert d["verdict"] == "refine" and d["next_level"] is None and not d["rerun"]["fails"]
+    assert "join the rerun's runs" in res.stdout
+    res = run_scoria(*args, "--runs", *plan, *good)
+    assert res.returncode == 0, res.stderr
+    d = json.load(open(out))
+    assert d["verdict"] == "match" and d["candidates"][0]["candidate"] == "cohesion"
 
 
 def test_warns_when_the_seed_scatter_rests_on_too_few_runs():

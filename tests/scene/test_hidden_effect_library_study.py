@@ -40,6 +40,40 @@ def _told_of_its_rerun(out, last, chi2_per_dof, strength):
         json.dump(d, fh)
 
 
+def _drive(tmp_path, monkeypatch, case, diagnoses, reruns):
+    """run_case without yade: each plain diagnosis writes the next dict of ``diagnoses`` (its top
+    candidate's strength is what the rerun is made at), each compare the next chi2/dof of
+    ``reruns``, each --rerun diagnosis the last one judged by that rerun (_told_of_its_rerun).
+    Returns (summary row, the scoria calls, the (sets, seeds) of the runs made)."""
+    calls, made, last = [], [], [None, None, None]
+
+    def fake_scoria(cmd, *args):
+        out = args[args.index("--out") + 1]
+        calls.append((cmd, args))
+        if cmd == "diagnose" and "--rerun" in args:
+            _told_of_its_rerun(out, last[0], last[1], last[2])
+        elif cmd == "diagnose":
+            d = next(diagnoses)
+            with open(out, "w") as fh:
+                json.dump(d, fh)
+            last[:] = [out, None, d["candidates"][0]["strength"]]
+        elif cmd == "compare":
+            os.makedirs(out, exist_ok=True)
+            last[1] = next(reruns)
+            with open(os.path.join(out, "compare.json"), "w") as fh:
+                json.dump({"chi2_per_dof": last[1]}, fh)
+
+    def fake_both(folder_of, sets, seeds, profile, repose_profile):
+        made.append((sets, tuple(seeds)))
+        return [folder_of("specimen", s) for s in seeds], [folder_of("repose", s) for s in seeds]
+
+    monkeypatch.setattr(study, "scoria", fake_scoria)
+    monkeypatch.setattr(study, "both_tests", fake_both)
+    monkeypatch.setattr(study, "run_data_only", lambda *a: str(tmp_path / "meas.yaml"))
+    row = study.run_case(case, str(tmp_path), ["b1"], ["p1"], "smoke", "smoke")
+    return row, calls, made
+
+
 def test_docstring_examples():
     assert doctest.testmod(study).failed == 0
 
@@ -86,40 +120,13 @@ def test_a_failed_rerun_refines_the_plan_and_diagnoses_again(tmp_path, monkeypat
     15 kPa) and its rerun fails (chi2/dof 3.3), so the rerun's runs and a level splitting the
     segment the fit lies in (5 to 14.95 kPa: 9.975 kPa, plan seeds) join the plan; round 2
     matches 10.2 kPa and its rerun passes: two rounds, the case judged on the last one."""
-    fits = iter([(14950.0, [14550.0, 15330.0], [0.0, 5000.0, 15000.0]),
-                 (10200.0, [9000.0, 11500.0], [0.0, 5000.0, 10000.0, 14950.0, 15000.0])])
-    reruns = iter([3.3, 1.1])
-    calls, last, s_last = [], [None, None], [None]
-
-    def fake_scoria(cmd, *args):
-        out = args[args.index("--out") + 1]
-        calls.append((cmd, args))
-        if cmd == "diagnose" and "--rerun" in args:
-            _told_of_its_rerun(out, last[0], last[1], s_last[0])
-        elif cmd == "diagnose":
-            s, interval, levels = next(fits)
-            s_last[:] = [s]
-            d = _diag("match", "cohesion", "cohesion.strength", s, [interval[0] - 500, interval[1] + 500])
-            d["candidates"][0].update(interval=interval, levels=levels)
-            with open(out, "w") as fh:
-                json.dump(d, fh)
-            last[:] = [out, None]
-        elif cmd == "compare":
-            os.makedirs(out, exist_ok=True)
-            last[1] = next(reruns)
-            with open(os.path.join(out, "compare.json"), "w") as fh:
-                json.dump({"chi2_per_dof": last[1]}, fh)
-
-    made = []
-
-    def fake_both(folder_of, sets, seeds, profile, repose_profile):
-        made.append((sets, tuple(seeds)))
-        return [folder_of("specimen", s) for s in seeds], [folder_of("repose", s) for s in seeds]
-
-    monkeypatch.setattr(study, "scoria", fake_scoria)
-    monkeypatch.setattr(study, "both_tests", fake_both)
-    monkeypatch.setattr(study, "run_data_only", lambda *a: str(tmp_path / "meas.yaml"))
-    row = study.run_case("cohesion", str(tmp_path), ["b1"], ["p1"], "smoke", "smoke")
+    diagnoses = []
+    for s, interval, levels in [(14950.0, [14550.0, 15330.0], [0.0, 5000.0, 15000.0]),
+                                (10200.0, [9000.0, 11500.0], [0.0, 5000.0, 10000.0, 14950.0, 15000.0])]:
+        d = _diag("match", "cohesion", "cohesion.strength", s, [interval[0] - 500, interval[1] + 500])
+        d["candidates"][0].update(interval=interval, levels=levels)
+        diagnoses.append(d)
+    row, calls, made = _drive(tmp_path, monkeypatch, "cohesion", iter(diagnoses), iter([3.3, 1.1]))
     assert [x["round"] for x in row["rounds"]] == [1, 2] and row["ok"]
     assert row["rounds"][0]["added_level"] == "cohesion.strength=9975" and row["rounds"][1]["added_level"] is None
     assert made == [(["cohesion.strength=1.495e+04"], study.MODEL_SEEDS), (["cohesion.strength=9975"], (1, 2)),
@@ -163,3 +170,24 @@ def test_a_refit_at_the_same_strength_does_not_count_its_runs_twice(tmp_path, mo
     assert len(row["rounds"]) >= 3 and not row["ok"]
     for runs in seen:
         assert len(runs) == len(set(runs))
+
+
+def test_a_borderline_not_in_library_is_rerun_and_its_runs_join_the_plan(tmp_path, monkeypatch):
+    """The clumps case's path: round 1 is not_in_library with its best candidate borderline
+    (clumps 0.838 inside the plan, p 0.002: `rerun_advised`); the rerun there passes, so the
+    diagnosis says refine without a level and round 2 runs with the rerun's runs in the plan (no
+    new plan-seed level: the rerun's runs are it); round 2 matches 0.85 and its rerun passes."""
+    diagnoses = []
+    for verdict, s, p in [("not_in_library", 0.838, 0.002), ("match", 0.85, 0.2)]:
+        d = _diag(verdict, "clumps", "clumps.sphericity", s, [s - 0.02, s + 0.02])
+        d["candidates"][0].update(interval=[s - 0.01, s + 0.01], levels=[0.81, 0.9, 1.0], p_value=p)
+        if verdict == "not_in_library":
+            d["rerun_advised"] = {"candidate": "clumps", "strength": s}
+        diagnoses.append(d)
+    row, calls, made = _drive(tmp_path, monkeypatch, "clumps", iter(diagnoses), iter([1.3, 1.1]))
+    assert [x["verdict"] for x in row["rounds"]] == ["not_in_library", "match"]
+    assert [x["verdict_after_rerun"] for x in row["rounds"]] == ["refine", "match"]
+    assert row["ok"] and row["rounds"][0]["added_level"] is None
+    assert made == [(["clumps.sphericity=0.838"], study.MODEL_SEEDS), (["clumps.sphericity=0.85"], study.MODEL_SEEDS)]
+    second = [a for c, a in calls if c == "diagnose" and "--rerun" not in a][1]
+    assert any("fixed-clumps-clumps.sphericity=0.838-repose-s4" in a for a in second)

@@ -6,7 +6,8 @@ the same command with ``--runs`` (or ``--runs-from runs/<table name>``) collects
 the candidates (see scoria.diagnose). After a ``match``, rerun the model at the fitted strength
 with fresh seeds and give those runs as ``--rerun``: if they fail the measurements the verdict
 becomes ``refine`` with the plan level to add (then diagnose again with the rerun's runs and the
-new level's in ``--runs``).
+new level's in ``--runs``). The same after a borderline ``not_in_library`` (the message names the
+strength to rerun): if the rerun passes, ``refine`` asks for the rerun's runs in ``--runs``.
 """
 import glob
 import os
@@ -46,7 +47,8 @@ def register(sub):
     p.add_argument("--rerun", nargs="+", default=[], metavar="RUN_DIR",
                    help="runs made after this diagnosis at its best candidate's fitted strength (fresh seeds, "
                         "both tests): compared with the measurements; if they fail, a match becomes `refine` with "
-                        "the next plan level (scoria.diagnose.judge_rerun)")
+                        "the next plan level; if they pass, a borderline not_in_library becomes `refine` "
+                        "(the rerun's runs are the level to add; scoria.diagnose.judge_rerun)")
     p.add_argument("--out", default=default_output("diagnose"),
                    help="diagnosis JSON (default ./diagnosis.json); an existing file is replaced only if it "
                         "is an earlier diagnosis")
