@@ -48,8 +48,8 @@ P(chi^2_J > chi2_base) >= ``P_ACCEPT``. Verdicts:
   measurements (``scoria compare``: p < 0.01): the response between the plan's levels is not what
   the plan's runs made it (a threshold, seeds near one that stood or slumped), so the advice is a
   plan level splitting the segment the fit lies in (``next_level``, :func:`refine_level`), with
-  the rerun's runs joining the plan. Or the diagnosis was a borderline ``not_in_library`` and its
-  rerun passes: the rerun's runs join the plan as its new level (``next_level`` None);
+  the rerun's runs joining the plan. The same for a borderline ``not_in_library`` whose rerun
+  fails; if its rerun passes, the rerun's runs join the plan as its new level (``next_level`` None);
 * ``beyond_plan``: as ``match``, but that candidate's best strength is the end of the searched
   range past the plan's strengths, with the plan's last strength outside its 1-sigma interval
   (``beyond_plan`` of the candidate; a physical bound of the strength does not count): the fit
@@ -563,9 +563,10 @@ def judge_rerun(result, rerun, strength):
     ``result["rerun"]``; a ``match`` whose rerun fails (p < P_FAIL of scoria.compare) becomes
     ``refine`` with ``next_level`` (:func:`refine_level`, None: refined enough, the verdict then
     stays ``match`` and the message says that its rerun fails). A borderline ``not_in_library``
-    (``rerun_advised``) whose rerun passes becomes ``refine`` with ``next_level`` None: the
-    rerun's runs are the level to add (the fresh seeds fit where the plan's interpolation did
-    not); one whose rerun fails stays ``not_in_library``. Returns ``result``.
+    (``rerun_advised``) is judged alike: its failing rerun gives ``refine`` with the level
+    splitting the segment (the rerun showed the response between the plan's levels is not the
+    interpolated one), its passing rerun ``refine`` with ``next_level`` None (the rerun's runs are
+    the level to add: the fresh seeds fit where the plan's interpolation did not). Returns ``result``.
 
     >>> r = {"verdict": "match", "message": "m", "candidates": [{"candidate": "cohesion",
     ...      "strength": 14950.0, "interval": [14550.0, 15330.0], "levels": [0.0, 5000.0, 15000.0]}]}
@@ -586,17 +587,15 @@ def judge_rerun(result, rerun, strength):
     what = (f"its rerun at {strength:.4g} ({len(rerun['runs'])} runs) "
             f"{'fails' if rerun['fails'] else 'passes'}: chi2/dof {rerun['chi2_per_dof']:.3g}, p = {rerun['p_value']:.2g}")
     said = "; " + what
-    if result["verdict"] == "not_in_library" and result.get("rerun_advised"):
-        if rerun["fails"]:
-            result["message"] += said + ": the misfit is not the plan's, not_in_library stands"
-            return result
+    borderline = result["verdict"] == "not_in_library" and bool(result.get("rerun_advised"))
+    if borderline and not rerun["fails"]:
         result["verdict"] = "refine"
         result["next_level"] = None
         result["message"] = (f"{top['candidate']} was borderline at {top['strength']:.4g} (p = "
                              f"{top['p_value']:.2g}), but {what}: the plan's runs did not resolve the response "
                              "there; join the rerun's runs to the plan (--runs) and diagnose again")
         return result
-    if result["verdict"] != "match":
+    if result["verdict"] != "match" and not borderline:
         return result
     if not rerun["fails"]:
         result["message"] += said
@@ -608,7 +607,9 @@ def judge_rerun(result, rerun, strength):
         return result
     result["verdict"] = "refine"
     result["next_level"] = float(nxt)
-    result["message"] = (f"{top['candidate']} matched at {top['strength']:.4g}, but {what}: the plan's "
+    was = (f"was borderline at {top['strength']:.4g} (p = {top['p_value']:.2g})" if borderline
+           else f"matched at {top['strength']:.4g}")
+    result["message"] = (f"{top['candidate']} {was}, but {what}: the plan's "
                          f"runs did not resolve the response there; add a plan level at about {nxt:.4g}, "
                          "join the rerun's runs to the plan (--runs) and diagnose again")
     return result

@@ -217,7 +217,7 @@ def test_a_borderline_not_in_library_asks_for_a_rerun_and_refines_when_it_passes
     candidate fits inside its plan but only at p 0.001-0.01, so the diagnosis says not_in_library
     with `rerun_advised`. A rerun that reproduces the data turns it into `refine` without a level
     (the rerun's runs are the level), and with them joined to the plan the diagnosis matches; a
-    rerun that fails leaves not_in_library standing."""
+    rerun that fails gives `refine` with the level splitting the plan segment, as after a match."""
     import json
     run, base_fx, baseline, plan = _cohesion_plan(tmp_path, 7)
     # the world: off the plan's line between its levels, across it (no strength trades the miss)
@@ -239,7 +239,8 @@ def test_a_borderline_not_in_library_asks_for_a_rerun_and_refines_when_it_passes
     res = run_scoria(*args, "--runs", *plan, "--rerun", *bad)
     assert res.returncode == 0, res.stderr
     d = json.load(open(out))
-    assert d["verdict"] == "not_in_library" and d["rerun"]["fails"] and "stands" in d["message"]
+    assert d["verdict"] == "refine" and d["rerun"]["fails"] and "was borderline" in d["message"]
+    assert d["next_level"] in (pytest.approx(0.5 * (500 + s_fit)), pytest.approx(0.5 * (s_fit + 1000)))
     res = run_scoria(*args, "--runs", *plan, "--rerun", *good)
     assert res.returncode == 0, res.stderr
     d = json.load(open(out))
