@@ -486,8 +486,8 @@ def _borderline(best):
     >>> _borderline(b), _borderline({**b, "p_value": 1e-4}), _borderline({**b, "strength": 0.7})
     (True, False, False)
     """
-    levels = best.get("levels") or []
-    return (best.get("mode") != "categorical" and not best.get("beyond_plan") and len(levels) >= 2
+    levels = best.get("levels") or []      # inside them: never ``beyond_plan``, which lies past them
+    return (best.get("mode") != "categorical" and len(levels) >= 2
             and min(levels) <= best["strength"] <= max(levels) and best["p_value"] >= P_BORDERLINE)
 
 
@@ -583,35 +583,29 @@ def judge_rerun(result, rerun, strength):
     """
     result["rerun"] = {"strength": float(strength), "chi2_per_dof": rerun["chi2_per_dof"],
                        "p_value": rerun["p_value"], "fails": bool(rerun["fails"]), "runs": list(rerun["runs"])}
-    top = result["candidates"][0] if result.get("candidates") else None
-    what = (f"its rerun at {strength:.4g} ({len(rerun['runs'])} runs) "
-            f"{'fails' if rerun['fails'] else 'passes'}: chi2/dof {rerun['chi2_per_dof']:.3g}, p = {rerun['p_value']:.2g}")
-    said = "; " + what
     borderline = result["verdict"] == "not_in_library" and bool(result.get("rerun_advised"))
-    if borderline and not rerun["fails"]:
-        result["verdict"] = "refine"
-        result["next_level"] = None
-        result["message"] = (f"{top['candidate']} was borderline at {top['strength']:.4g} (p = "
-                             f"{top['p_value']:.2g}), but {what}: the plan's runs did not resolve the response "
-                             "there; join the rerun's runs to the plan (--runs) and diagnose again")
-        return result
     if result["verdict"] != "match" and not borderline:
         return result
-    if not rerun["fails"]:
-        result["message"] += said
+    top = result["candidates"][0]
+    what = (f"its rerun at {strength:.4g} ({len(rerun['runs'])} runs) "
+            f"{'fails' if rerun['fails'] else 'passes'}: chi2/dof {rerun['chi2_per_dof']:.3g}, p = {rerun['p_value']:.2g}")
+    if not rerun["fails"] and not borderline:
+        result["message"] += "; " + what
         return result
-    nxt = refine_level(top, strength)
-    if nxt is None:
-        result["message"] += said + (" although the plan is refined to within "
-                                     f"{100 * REFINE_MIN_SEGMENT:g} % of its span there: the miss is not the plan's")
+    nxt = refine_level(top, strength) if rerun["fails"] else None
+    if rerun["fails"] and nxt is None:
+        result["message"] += "; " + what + (" although the plan is refined to within "
+                                            f"{100 * REFINE_MIN_SEGMENT:g} % of its span there: the miss is not the plan's")
         return result
-    result["verdict"] = "refine"
-    result["next_level"] = float(nxt)
+    # refine: a failed rerun adds the level splitting the segment; a borderline fit's passing
+    # rerun is itself the level the plan lacked
     was = (f"was borderline at {top['strength']:.4g} (p = {top['p_value']:.2g})" if borderline
            else f"matched at {top['strength']:.4g}")
-    result["message"] = (f"{top['candidate']} {was}, but {what}: the plan's "
-                         f"runs did not resolve the response there; add a plan level at about {nxt:.4g}, "
-                         "join the rerun's runs to the plan (--runs) and diagnose again")
+    add = f"add a plan level at about {nxt:.4g}, join" if nxt is not None else "join"
+    result["verdict"] = "refine"
+    result["next_level"] = None if nxt is None else float(nxt)
+    result["message"] = (f"{top['candidate']} {was}, but {what}: the plan's runs did not resolve the "
+                         f"response there; {add} the rerun's runs to the plan (--runs) and diagnose again")
     return result
 
 
