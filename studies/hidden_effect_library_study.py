@@ -42,7 +42,10 @@ NOISE = os.path.join(ROOT, "params", "measurements", "smoke_noise.yaml")
 #: the floor's share of the weight; heap: angle, height, base diameter) gives.
 OBSERVABLES = ("porosity,porosity_lower_half,coordination_number_all,rattler_fraction_all,"
                "floor_load_fraction,angle_of_repose_deg,heap_height,heap_base_diameter")
-MODEL_SEEDS, DATA_SEEDS, PLAN_SEEDS = (1, 2, 3, 4), (11, 12), "1,2"
+#: Four data seeds (a specimen and a heap each): with two, the clump heaps' angle sd was 0.15 deg
+#: (1 dof) where four reruns at the same sphericity gave 2.1 deg, and that understated sigma
+#: failed every rerun near the truth (docs/model_error_loop.md, the clumps row).
+MODEL_SEEDS, DATA_SEEDS, PLAN_SEEDS = (1, 2, 3, 4), (11, 12, 13, 14), "1,2"
 #: Diagnoses per case at most (the first plan's and up to three refinements).
 ROUNDS = 4
 #: A rerun at the fitted strength passes below this chi2/dof (the issue's target).

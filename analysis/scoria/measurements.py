@@ -285,7 +285,29 @@ def _noise_sigma(noise, key, x, value):
     return None
 
 
-def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skipped=None):
+#: Fewer runs than this in a group make its seed sd a loose estimate of the one-run scatter (2 runs:
+#: 1 dof, the sd falls within 0.06-1.96 x the true one 90 % of the time); from-runs notes it. In
+#: the hidden-effect study two clump heaps gave an angle sd of 0.15 deg where 4 reruns at the
+#: same strength gave 2.1 deg, and that understated sigma failed every rerun near the truth.
+MIN_SD_RUNS = 4
+
+
+def sd_ratio_range(n_runs, level=0.90):
+    """Central ``level`` range of (sample sd / true sd) for ``n_runs`` normal draws: the sample
+    variance times (n - 1) over the true one is chi^2 with n - 1 dof.
+
+    >>> [round(v, 2) for v in sd_ratio_range(2)]
+    [0.06, 1.96]
+    >>> [round(v, 2) for v in sd_ratio_range(4)]
+    [0.34, 1.61]
+    """
+    from scipy import stats
+    dof = n_runs - 1
+    tail = (1 - level) / 2
+    return tuple(float(np.sqrt(stats.chi2.ppf(q, dof) / dof)) for q in (tail, 1 - tail))
+
+
+def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skipped=None, notes=None):
     """Build observables from simulated runs (grouped by test and sample).
 
     Parameters
@@ -298,10 +320,12 @@ def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skippe
         ``Gs``, a model input, only if named).
     skipped : optional list; observables left out because they have no uncertainty are appended
         (only when ``names`` is not given; a named one without uncertainty is an error).
+    notes : optional list; one sentence is appended per test and sample whose sigmas are the sd
+        of fewer than ``MIN_SD_RUNS`` runs (see :func:`sd_ratio_range`).
 
     The value is the mean over the runs of a group; sigma is the seed-to-seed standard deviation
     (the scatter of one specimen, what a laboratory repeat would show) or, for a single run, its
-    Monte Carlo sigma; then noise is added.
+    Monte Carlo sigma; then noise is added. The source names the runs and how many the sd is of.
     """
     from .runs import group_by_test, load_all
     runs = load_all(run_dirs)
@@ -309,6 +333,12 @@ def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skippe
     out = []
     for (test, sample), group in sorted(group_by_test(runs).items()):
         ids = ", ".join(r["id"] for r in group)
+        if notes is not None and 2 <= len(group) < MIN_SD_RUNS:
+            lo, hi = sd_ratio_range(len(group))
+            notes.append(f"{test} {sample}: each sigma holds the seed sd of {len(group)} runs "
+                         f"({len(group) - 1} dof): 90 % of such sds lie within {lo:.2f}-{hi:.2f} x the "
+                         f"true one-run scatter ({MIN_SD_RUNS} runs: "
+                         + "-".join(f"{v:.2f}" for v in sd_ratio_range(MIN_SD_RUNS)) + " x)")
         for name in OBSERVABLES:
             if (names and name not in names) or (not names and name == "Gs"):
                 continue
@@ -340,7 +370,9 @@ def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skippe
                 entry.update(x=[float(v) for v in x], y=[float(v) for v in value],
                              sigma=[float(v) for v in sigma], x_units=CURVES[name][2])
                 entry["units"] = CURVES[name][3]
+            n_sd = len([r for r in group if name in r["values"]])
             entry.update(kind="synthetic", source=f"scoria measurements from-runs: {ids}"
+                         + (f"; sigma: seed sd of {n_sd} runs" if n_sd >= 2 else "; sigma: Monte Carlo")
                          + (f"; noise {noise[0]} seed {seed}" if noise else "")
                          + f"; {datetime.date.today().isoformat()}")
             out.append(entry)

@@ -6,7 +6,8 @@ import pytest
 import yaml
 
 from scoria.errors import ScoriaInputError
-from scoria.measurements import from_runs, load_measurements, parse_noise, save_measurements, validate
+from scoria.measurements import (from_runs, load_measurements, parse_noise, save_measurements, sd_ratio_range,
+                                 validate)
 
 from model_error_fixtures import make_run, run_scoria as _scoria
 
@@ -146,3 +147,18 @@ def test_cli_from_runs_roundtrip(tmp_path):
     assert {o["name"] for o in obs} == {"porosity", "coordination_number"}
     assert all(o["kind"] == "synthetic" for o in obs)
     assert validate(yaml.safe_load(open(out)), out)
+    # three runs: the sd has 2 dof, and the command says how loose that is (chi^2 quantiles)
+    lo, hi = sd_ratio_range(3)
+    assert f"seed sd of 3 runs (2 dof): 90 % of such sds lie within {lo:.2f}-{hi:.2f} x" in res.stdout
+    assert all("seed sd of 3 runs" in o["source"] for o in obs)
+
+
+def test_sd_ratio_range_is_the_spread_of_sample_sds(tmp_path):
+    rng = np.random.default_rng(3)
+    for n in (2, 4):
+        ratio = rng.normal(0, 1, (20000, n)).std(axis=1, ddof=1)
+        lo, hi = sd_ratio_range(n)
+        assert np.mean((ratio >= lo) & (ratio <= hi)) == pytest.approx(0.90, abs=0.01)
+    notes = []
+    from_runs(_runs(tmp_path, [0.40, 0.42, 0.44, 0.41]), names=["porosity"], notes=notes)
+    assert notes == []

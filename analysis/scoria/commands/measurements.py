@@ -49,11 +49,14 @@ def run_from_runs(args):
     if unknown:
         raise ScoriaInputError(f"--observables: {unknown[0]!r} is not an observable; known: {', '.join(OBSERVABLES)}")
     noise = parse_noise(args.noise_from) if args.noise_from else None
-    obs = from_runs(args.run_dirs, noise=noise, seed=args.seed, names=names)
+    notes = []
+    obs = from_runs(args.run_dirs, noise=noise, seed=args.seed, names=names, notes=notes)
     save_measurements(args.out, obs, description=f"synthetic measurements from {len(args.run_dirs)} run(s)")
     for o in obs:
         what = (f"{o['value']:.4g} ± {o['sigma']:.2g} {o['units']}" if "value" in o
                 else f"curve of {len(o['x'])} points")
         print(f"{key_label(observable_key(o)):<44} {what}")
+    for n in notes:
+        print(f"note: {n}")
     print(f"wrote {args.out} ({len(obs)} observables)")
     return 0
