@@ -14,6 +14,11 @@ material:                    # paper sections 2-4
   ks: 1.0e+7                 # N/m shear contact stiffness (section 4: kn = ks = 1e7 N/m)
   E_c: 5.0e+10               # Pa particle modulus (Bell 1983), for the repose tests (Potyondy & Cundall)
   alpha_kr: 2.0              # rolling stiffness kr = ks * alpha_kr * R1 * R2 (CohFrictMat default)
+  alpha_ktw: 2.0             # twisting stiffness ktw = ks * alpha_ktw * R1 * R2 (CohFrictMat default): with the
+                             # moment law on and no twisting_resistance effect the twist moment is this spring,
+                             # elastic and unbounded (YADE's etaTwist < 0); twisting_resistance's own alpha_ktw
+                             # replaces it. Both alphas go to grains and walls alike (YADE takes a contact's
+                             # harmonic mean of its two materials' alphas), docs/rolling_resistance.md
 
 walls:                       # box walls/floor: rigid-wall limit, see docs/specimen.md
   mu: 0.7                    # wall friction coefficient; a contact uses min(atan mu_wall, atan mu_f)

@@ -40,6 +40,10 @@ from .errors import ScoriaInputError
 
 #: Params sections that do not describe the model: they never make two runs different models.
 NOT_MODEL = ("seed", "run", "command")
+#: Params keys added after runs existed, with the value every earlier run had, so an older run
+#: and a newer one of the same model are the same model (material.alpha_ktw: CohFrictMat's
+#: default twist spring, params/base.yaml).
+KEYS_ADDED_LATER = {"material.alpha_ktw": 2.0}
 
 _KEY = re.compile(r"[A-Za-z_]\w*(\.[A-Za-z_]\w*)*\Z")
 
@@ -218,11 +222,12 @@ def default_candidates(base_effects):
 
 def model_settings(run):
     """Flat {dotted key: value} of a run's model: its params (minus NOT_MODEL sections and the
-    effects), its profile, and per effect ``NAME: True`` plus ``NAME.PARAM: value``.
+    effects; a key of KEYS_ADDED_LATER the run predates at its earlier value), its profile, and
+    per effect ``NAME: True`` plus ``NAME.PARAM: value``.
 
     >>> model_settings({"params": {"seed": 3, "material": {"mu_f": 0.7}}, "profile": "smoke",
     ...                 "effects": {"cohesion": {"strength": 500.0}}})
-    {'material.mu_f': 0.7, 'profile': 'smoke', 'cohesion': True, 'cohesion.strength': 500.0}
+    {'material.mu_f': 0.7, 'material.alpha_ktw': 2.0, 'profile': 'smoke', 'cohesion': True, 'cohesion.strength': 500.0}
     """
     flat = {}
 
@@ -234,6 +239,9 @@ def model_settings(run):
             else:
                 flat[key] = v
     walk({k: v for k, v in (run.get("params") or {}).items() if k not in NOT_MODEL + ("effects",)}, "")
+    if run.get("params"):
+        for k, v in KEYS_ADDED_LATER.items():
+            flat.setdefault(k, v)
     flat["profile"] = run.get("profile")
     for name, params in (run.get("effects") or {}).items():
         flat[name] = True

@@ -57,6 +57,18 @@ def test_diff_matches_a_run_to_its_candidate():
                                                    base)] == [("twisting_resistance", 0.25)]
 
 
+
+def test_a_run_older_than_a_params_key_has_its_earlier_value():
+    # material.alpha_ktw came after runs existed; they had CohFrictMat's twist spring, 2
+    old = {"params": {"material": {"mu_f": 0.7}}, "profile": "smoke"}
+    new = {"params": {"material": {"mu_f": 0.7, "alpha_ktw": 2.0}}, "profile": "smoke"}
+    soft = {"params": {"material": {"mu_f": 0.7, "alpha_ktw": 0.25}}, "profile": "smoke"}
+    assert model_diff(new, old) == {} and model_diff(old, new) == {}
+    assert model_diff(soft, old) == {"material.alpha_ktw": 0.25}
+    assert [(c.name, s) for c, s in candidates_of(model_diff(soft, old), parse_candidate("material.alpha_ktw=0.25,1"),
+                                                   old)] == [("material.alpha_ktw", 0.25)]
+
+
 def test_params_key_candidate_plan_and_collect(tmp_path):
     """material.mu_f as a candidate: the plan varies the key, collect fits its strength."""
     rng = np.random.default_rng(5)

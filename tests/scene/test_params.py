@@ -45,6 +45,7 @@ def test_params_file_layer(tmp_path):
 @pytest.mark.parametrize("kwargs, pattern", [
     (dict(sets=["kn=-1"]), r"--set kn=-1: material.kn = -1.0 is out of range"),
     (dict(sets=["material.ks=0"]), r"--set material.ks=0: material.ks = 0.0 is out of range"),
+    (dict(sets=["material.alpha_ktw=-0.5"]), r"--set material.alpha_ktw=-0.5: material.alpha_ktw = -0.5 is out of range"),
     (dict(sets=["nonsense.key=1"]), r"unknown parameter 'nonsense.key'"),
     (dict(sets=["mu_f=abc"]), r"material.mu_f must be float"),
     (dict(sets=["mu_r=7"]), r"effect rolling_resistance: mu_r = 7 is out of range"),

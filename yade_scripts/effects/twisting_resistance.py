@@ -13,7 +13,8 @@ Parameters
 eta_twist : float, -, default 0.5, plausible range 0-1.5
     twisting-resistance coefficient; max twisting moment = eta_twist * min(R1, R2) * Fn.
 alpha_ktw : float, -, default 2.0, plausible range 0.1-10
-    twisting stiffness ratio; ktw = alpha_ktw * ks * R1 * R2 (CohFrictMat default 2).
+    twisting stiffness ratio; ktw = alpha_ktw * ks * R1 * R2 (CohFrictMat default 2); replaces
+    material.alpha_ktw (the twist spring every moment-law contact has) while the effect is on.
 
 Example
 -------

@@ -120,6 +120,16 @@ def add_grains(spec, params, centres, radii):
     return ids
 
 
+def _harmonic(a, b):
+    """A contact's alpha from its two materials' as YADE's Ip2_CohFrictMat_CohFrictMat_CohFrictPhys
+    makes it: 2 a b / (a + b), 0 if either is 0.
+
+    >>> _harmonic(0.25, 2.0), _harmonic(2.0, 2.0), _harmonic(0.0, 2.0)
+    (0.4444444444444444, 2.0, 0.0)
+    """
+    return 2.0 * a * b / (a + b) if a and b else 0.0
+
+
 def rotational_time_step(params):
     """Critical time step (s) of the grains' rotational springs, 2 / omega_rot (a priori bound).
 
@@ -129,7 +139,8 @@ def rotational_time_step(params):
     contact, k_rot = ks_c (alpha R1 R2 + R1^2): the rolling/twisting spring plus the shear spring's
     lever, at the stiffest grain partner (R2 = Rmax, ks_c = 2 k1 kp / (k1 + kp), kp the largest k)
     or at a wall (R2 = R1 as YADE takes it, ks_c = 2 k1); alpha = max(alphaKr, alphaKtw) when grains
-    and walls have the moment law, else 0. omega_rot^2 = numerics.rotational_contacts x k_rot / I,
+    and walls have the moment law, else 0, each the contact's as YADE's Ip2 makes it: the harmonic
+    mean of its two materials' (0 if either is 0; at a wall the largest over the walls). omega_rot^2 = numerics.rotational_contacts x k_rot / I,
     maximised over the grains. YADE's PWaveTimeStep bounds only the translational springs; for the
     smallest grains the rotational ones are 3-5 x stiffer (omega_rot x PWaveTimeStep = 4.1 on
     smoke, 4.9 on quick), hence the cap (base.yaml numerics.rotational_dt_safety).
@@ -148,9 +159,11 @@ def rotational_time_step(params):
     for b, k1 in zip(spheres, k):
         r1, mat = b.shape.radius, b.material
         alpha = max(mat.alphaKr, mat.alphaKtw) if moment else 0.0
+        alpha_wall = max((max(_harmonic(mat.alphaKr, w.material.alphaKr), _harmonic(mat.alphaKtw, w.material.alphaKtw))
+                          for w in walls), default=0.0) if moment else 0.0
         inertia = 0.4 * (4.0 / 3.0 * math.pi * r1 ** 3 * mat.density) * r1 ** 2
         k_rot = max(2.0 * k1 * k_p / (k1 + k_p) * (alpha * r1 * r_max + r1 * r1),
-                    2.0 * k1 * (alpha + 1.0) * r1 * r1)
+                    2.0 * k1 * (alpha_wall + 1.0) * r1 * r1)
         omega2 = max(omega2, params["numerics"]["rotational_contacts"] * k_rot / inertia)
     return 2.0 / math.sqrt(omega2)
 

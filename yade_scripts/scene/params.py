@@ -54,6 +54,7 @@ RANGES = {
     "material.ks": (0.0, None, "N/m", False),
     "material.E_c": (0.0, None, "Pa", False),
     "material.alpha_kr": (0.0, None, "-", True),
+    "material.alpha_ktw": (0.0, None, "-", True),
     "walls.mu": (0.0, 10.0, "-", True),
     "walls.young_factor": (1.0, None, "-", True),
     "numerics.damping": (0.0, 0.99, "-", True),

@@ -15,10 +15,10 @@ time_saving : {device: value} recorded in meta.yaml ``time_saving``
 
 Example
 -------
->>> spec = spec_from_params({"material": {"alpha_kr": 2.0}, "walls": {"mu": 0.7},
+>>> spec = spec_from_params({"material": {"alpha_kr": 2.0, "alpha_ktw": 2.0}, "walls": {"mu": 0.7},
 ...                          "numerics": {"density_scaling": 1.0}, "effects": {}})
->>> spec.grain_material["momentRotationLaw"]
-False
+>>> spec.grain_material["momentRotationLaw"], spec.wall_material["alphaKr"], spec.wall_material["alphaKtw"]
+(False, 2.0, 2.0)
 """
 import math
 
@@ -46,10 +46,13 @@ def spec_from_params(params):
     """The bare linear contact with sliding friction, then the params' effects applied in order."""
     import effects
     spec = SceneSpec()
-    spec.grain_material.update(isCohesive=False, momentRotationLaw=False,
-                               alphaKr=float(params["material"]["alpha_kr"]))
+    # The springs' alphas on walls too: YADE takes a contact's harmonic mean of its two materials'
+    # alphas, so a wall left at CohFrictMat's 2 made the grain-wall rolling spring 0.44 for grains at 0.25.
+    springs = dict(alphaKr=float(params["material"]["alpha_kr"]),
+                   alphaKtw=float(params["material"]["alpha_ktw"]))
+    spec.grain_material.update(isCohesive=False, momentRotationLaw=False, **springs)
     spec.wall_material.update(isCohesive=False, momentRotationLaw=False,
-                              frictionAngle=math.atan(params["walls"]["mu"]))
+                              frictionAngle=math.atan(params["walls"]["mu"]), **springs)
     spec.law.update(useIncrementalForm=True, always_use_moment_law=False)
     spec.time_saving["density_scaling"] = float(params["numerics"]["density_scaling"])
     effects.apply_all(spec, params.get("effects") or {})
