@@ -19,6 +19,8 @@ gets up to :data:`ROUNDS` rounds, as a user would run them (:func:`next_level`):
 told about its rerun (``scoria diagnose --rerun``, ``diagnosis_<case>_rerun.json``) and, if the
 rerun fails (``refine``), the rerun's runs join the plan with the level that splits the plan
 segment the fit lies in; then the case is diagnosed again (``diagnosis_<case>_round<r>.json``).
+A match whose rerun passes but whose 3-level plan cannot test the response's shape
+(``shape_level``) gets that level and is diagnosed again the same way.
 A borderline ``not_in_library`` (``rerun_advised``) is rerun the same way; if its rerun passes
 (``refine`` without a level) the rerun's runs join the plan and the case is diagnosed again.
 
@@ -138,10 +140,20 @@ def next_level(diag):
     ('cohesion.strength', 9975.0)
     >>> next_level({"verdict": "match", "candidates": [{"key": "cohesion.strength"}]}) is None
     True
+    >>> next_level({"verdict": "match", "shape_level": 9988.0, "rerun": {"fails": False},
+    ...             "candidates": [{"key": "cohesion.strength"}]})
+    ('cohesion.strength', 9988.0)
+
+    A match whose rerun passed but whose 3-level plan left the response's shape untested
+    (``shape_level``, scoria.diagnose) gets that level too: its interval allows a step anywhere
+    between two levels, and a fourth level lets the level means test the quadratic.
     """
     top = diag["candidates"][0] if diag.get("candidates") else {}
     if diag["verdict"] in ("beyond_plan", "refine") and diag.get("next_level") is not None:
         return top["key"], float(diag["next_level"])
+    if (diag["verdict"] == "match" and diag.get("shape_level") is not None
+            and "rerun" in diag and not diag["rerun"]["fails"]):
+        return top["key"], float(diag["shape_level"])
     return None
 
 

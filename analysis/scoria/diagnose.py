@@ -22,7 +22,15 @@ strengths, "monotone band", "between levels"). With four or more strengths an ob
 level means refute the quadratic (its lack-of-fit chi2 over the levels exceeds 2 (L - 3), Akaike's
 criterion: a threshold such as a cohesive column that stands) is trusted at its level means only:
 between two of them its band is [min, max] of the two ("between levels"), variance the larger of
-the two level means'. The bands' variances are per level: each level's own seed scatter moderated
+the two level means'. With exactly three strengths no lack of fit can refute the quadratic (it
+passes through the three level means); where the response is curved (the observables' c2 jointly,
+p < ``P_CURVED``, 0.01) the quadratic points' shape is "quadratic, shape untested", and the fit's
+intervals are the envelope of the model's and those of the same chi2 with every point "between
+levels" (a step
+anywhere between two levels fits three level means as well: the library study's cohesion and
+clump cases had their truths outside the quadratic's 95 % interval and inside the joined one); a
+``match`` then names the plan level that would test the shape (``shape_level``, see
+:func:`refine_level`). The bands' variances are per level: each level's own seed scatter moderated
 toward the pooled one with ``MODERATE_DOF`` (2) prior degrees of freedom (the scatter depends on
 the strength: near a threshold a level mixes columns that stood and slumped). Where chi2 is flat
 the fitted strength is the middle of the flat stretch and the intervals span it: the data do not
@@ -87,6 +95,9 @@ EXTRAPOLATE = 0.25
 #: Fewer degrees of freedom than this in the pooled seed scatter trigger a warning.
 MIN_SCATTER_DOF = 3
 
+#: A 3-level response whose curvature (the quadratics' c2, jointly over the observables) has a
+#: p-value below this leaves the shape between the levels untested (ResponseModel.untested).
+P_CURVED = 0.01
 #: Prior degrees of freedom of the pooled seed scatter in each level's own (ResponseModel.level_var).
 MODERATE_DOF = 2
 #: Strengths closer than this fraction of the explored span are one level of the response model.
@@ -182,13 +193,34 @@ class ResponseModel:
         if len(levels) >= 4:                              # degree 2: G is the quadratic's
             self.lack_of_fit = (counts[:, None] * (means - G @ self.coef) ** 2).sum(axis=0) / self.scatter ** 2
             self.piecewise = (self.lack_of_fit > 2 * (len(levels) - 3)) & ~self.banded
+        # Three levels: the quadratic passes through all three level means, so no lack of fit can
+        # refute it. Where the response is curved beyond the seed noise (the c2 of all the
+        # observables, chi2 of their t values, p < P_CURVED) a step between two levels fits the
+        # level means as well (the smoke column stands from some cohesion on; the lower-half
+        # porosity of clump specimens fell 0.47 -> 0.43 between sphericity 0.84 and 0.86, inside
+        # the plan's 0.81-0.9): the fit's interval is then also taken "between levels"
+        # (fit_candidate, ``shape_untested``). One joint test, not one per observable: one effect
+        # has one shape, and 12 observables tested at 2 sigma would call half the straight lines curved.
+        self.untested = False
+        self.curvature_p = 1.0
+        if len(levels) == 3 and self.degree == 2:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t2 = self.coef[2] ** 2 / (max(self.cov_unit[2, 2], 0.0) * self.scatter ** 2)
+            t2 = np.where(np.isfinite(t2), t2, 0.0)
+            # the scatter is estimated (scatter_dof): F rather than chi^2, or seed noise in the
+            # scatter calls straight lines curved (chi^2: 2-6 of 60 synthetic lines at p < 0.01)
+            self.curvature_p = float(stats.f.sf(t2.sum() / len(t2), len(t2), dof) if dof > 0
+                                     else stats.chi2.sf(t2.sum(), len(t2)))
+            self.untested = self.curvature_p < P_CURVED
 
     def shapes(self):
-        """Per observable: "quadratic", "linear" (two strengths), "monotone band" or "between
-        levels" (four or more strengths, the quadratic refuted by the level means)."""
+        """Per observable: "quadratic", "linear" (two strengths), "monotone band", "between
+        levels" (four or more strengths, the quadratic refuted by the level means) or "quadratic,
+        shape untested" (three strengths, curved: the interval also allows a step between them)."""
         if self.degree < 2:
             return ["linear"] * len(self.banded)
-        return ["monotone band" if f else "between levels" if p else "quadratic"
+        return ["monotone band" if f else "between levels" if p else
+                "quadratic, shape untested" if self.untested else "quadratic"
                 for f, p in zip(self.banded, self.piecewise)]
 
     def _segment_line(self, k, s):
@@ -224,9 +256,11 @@ class ResponseModel:
         far = np.clip(far, np.minimum(y[k], y[k + 1]), np.maximum(y[k], y[k + 1]))
         return np.minimum(chord, far), np.maximum(chord, far), var
 
-    def band(self, s):
+    def band(self, s, between=None, banded=True):
         """(lo, hi, var), J each: the values the response can take at ``s`` and the variance
-        (from the seed scatter) of that range's ends.
+        (from the seed scatter) of that range's ends. ``between``: a mask of observables to take
+        "between levels" (default: those the level means refute the quadratic for); ``banded``
+        False: no monotone band either (its one sign of curvature is a shape assumption too).
 
         Quadratic observables: lo = hi = the quadratic. Banded ones (monotone level means): the
         response is assumed monotone with one sign of curvature between the explored strengths
@@ -239,7 +273,8 @@ class ResponseModel:
         level its mean; outside the explored range the end segment's line."""
         lo, var = self._quadratic(s)
         hi = lo
-        if self.piecewise.any():
+        piecewise = self.piecewise if between is None else between
+        if piecewise.any():
             k, w, chord, c_var = self._interpolated(s)
             y, n = self.level_means, self.level_counts
             inside = 0.0 < w < 1.0
@@ -247,9 +282,9 @@ class ResponseModel:
             p_hi = np.maximum(y[k], y[k + 1]) if inside else chord
             v = self.level_var
             p_var = np.maximum(v[k] / n[k], v[k + 1] / n[k + 1]) if inside else c_var
-            lo, hi = np.where(self.piecewise, p_lo, lo), np.where(self.piecewise, p_hi, hi)
-            var = np.where(self.piecewise, p_var, var)
-        if not self.banded.any():
+            lo, hi = np.where(piecewise, p_lo, lo), np.where(piecewise, p_hi, hi)
+            var = np.where(piecewise, p_var, var)
+        if not (banded and self.banded.any()):
             return lo, hi, var
         b_lo, b_hi, b_var = self._shape_band(s)
         return (np.where(self.banded, b_lo, lo), np.where(self.banded, b_hi, hi),
@@ -316,6 +351,18 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
     left, right = int(np.argmax(inside)), int(len(grid) - 1 - np.argmax(inside[::-1]))
     disjoint = bool(not inside[left:right + 1].all())
     inside95 = chi <= chi[k] + 4.0
+    untested = bool(mode != "categorical" and model.untested)
+    if untested:
+        # the same intervals with every observable "between levels" once one is curved
+        # (ResponseModel.untested): one effect has one shape, and the observables it moves little
+        # are curved as much but not beyond their noise; the monotone band's one sign of
+        # curvature is a shape too, which a step breaks (a synthetic step: with the curved
+        # observables alone, or the bands kept, the truth stayed outside the 95 % interval in 90
+        # of 90 trials). Joined, so the interval never rests on a shape 3 levels cannot test.
+        every = np.ones(len(meas), bool)
+        free = np.array([_band_terms(*model.band(s, every, banded=False), meas, sigma).sum() for s in grid])
+        inside, inside95 = inside | (free <= free.min() + 1.0), inside95 | (free <= free.min() + 4.0)
+        left, right = int(np.argmax(inside)), int(len(grid) - 1 - np.argmax(inside[::-1]))
     left95, right95 = int(np.argmax(inside95)), int(len(grid) - 1 - np.argmax(inside95[::-1]))
     best = grid[k]
     lo_b, hi_b, var = model.band(best)
@@ -330,7 +377,7 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
             "interval_95": [float(grid[left95]), float(grid[right95])],
             "at_edge_95": bool(len(grid) > 1 and (left95 == 0 or right95 == len(grid) - 1)),
             "extrapolated": extrapolated, "beyond_plan": beyond,
-            "disjoint": disjoint,
+            "disjoint": disjoint, "shape_untested": untested,
             "strength_sigma": float(abs(grid[right] - grid[left]) / 2),
             "at_edge": bool(len(grid) > 1 and (left == 0 or right == len(grid) - 1)),
             "chi2": float(chi[k]), "terms": _chi2_terms(pred, var, meas, sigma), "prediction": pred,
@@ -473,6 +520,13 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
         out["message"] = (f"{what}: {a['candidate']}{where}"
                           + f" (chi2/dof {chi2_base / J:.3g} -> {a['chi2_per_dof']:.3g}, "
                           f"p = {a['p_value']:.2g})")
+        if a.get("shape_untested"):
+            nxt = refine_level(a)
+            out["shape_level"] = None if nxt is None else float(nxt)
+            out["message"] += ("; the plan's 3 strengths cannot test the curved response between them, so the "
+                               "interval allows a step anywhere between two levels"
+                               + (f": a plan level at about {nxt:.4g} (with the rerun's runs) would test it"
+                                  if nxt is not None else ""))
     return out
 
 
@@ -591,7 +645,7 @@ def judge_rerun(result, rerun, strength):
             f"{'fails' if rerun['fails'] else 'passes'}: chi2/dof {rerun['chi2_per_dof']:.3g}, p = {rerun['p_value']:.2g}")
     if not rerun["fails"] and not borderline:
         result["message"] += "; " + what
-        return result
+        return result           # a shape_level stays: the passing rerun does not test the shape
     nxt = refine_level(top, strength) if rerun["fails"] else None
     if rerun["fails"] and nxt is None:
         result["message"] += "; " + what + (" although the plan is refined to within "

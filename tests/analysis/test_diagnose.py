@@ -374,3 +374,53 @@ def test_a_threshold_response_keeps_the_truth_inside_its_intervals(monkeypatch):
     monkeypatch.setattr(dg.ResponseModel, "__init__", quadratic_only)
     covered_q, shapes_q = trials()
     assert covered_q <= 3 and "between levels" not in shapes_q, covered_q
+
+
+def test_a_step_between_three_levels_keeps_the_truth_inside_its_95_interval(monkeypatch):
+    """The logistic step of the test above, probed at 0 (4 seeds), 0.5 and 1.5 (2 seeds each):
+    three levels, which a quadratic always passes through, and the monotone band's one curvature
+    sign is broken by the step, so both put the truth 0.8 outside the 95 % interval. The curved
+    response (P_CURVED) makes the interval the envelope with every point "between levels", and
+    the match names the level that would test the shape. Measured over generator seeds 16 / 1 / 2
+    (30 trials each): covered 30 / 30 / 30 with the rule, 0 / 0 / 0 without; shape_level 30 each.
+    Pure numpy: the same draw on every CPU."""
+    import scoria.diagnose as dg
+    fp, _ = _library(np.random.default_rng(16))
+
+    def curve(s):
+        return (3.0 / (1.0 + np.exp(-(s - 0.75) / 0.06)) + 0.3 * s) * fp["cohesion"]
+
+    def trials(n=30):
+        rng = np.random.default_rng(16)
+        covered, levels = 0, 0
+        for _ in range(n):
+            base = rng.normal(0, SEED_SD, (4, J)) + curve(0.0)
+            runs = {"cohesion": [(s, curve(s) + rng.normal(0, SEED_SD, J)) for s in (0.5, 1.5) for _ in range(2)]}
+            res = diagnose_arrays(curve(0.8) + rng.normal(0, SIGMA), SIGMA, LABELS, base, runs,
+                                  neutral={"cohesion": 0.0})
+            top = res["candidates"][0]
+            assert res["verdict"] == "match" and top["levels"] == [0.0, 0.5, 1.5]
+            covered += top["interval_95"][0] <= 0.8 <= top["interval_95"][1]
+            levels += res.get("shape_level") is not None and 0.5 < res["shape_level"] < 1.5
+        return covered, levels
+
+    covered, levels = trials()
+    assert covered >= 27 and levels >= 27, (covered, levels)
+    monkeypatch.setattr(dg, "P_CURVED", 0.0)          # the quadratic and the bands alone
+    assert trials()[0] <= 3
+
+
+def test_straight_responses_are_rarely_called_curved():
+    """The 3-level curvature test must not widen the intervals of responses that are straight
+    (the linear library of the first test, strengths 0, 1, 2): it is one joint F test per
+    candidate at P_CURVED 0.01. Measured over generator seeds 11 / 1 / 2 (60 trials each): 1 / 1
+    / 0 called curved (a chi^2 test ignoring that the scatter is estimated: 6 / 2 / 6)."""
+    rng = np.random.default_rng(11)
+    curved = 0
+    for _ in range(60):
+        fp, _ = _library(rng)
+        base, runs = _plan_runs(fp, rng)
+        res = diagnose_arrays(_data(fp["twisting"], rng.uniform(0.8, 2.2), rng), SIGMA, LABELS, base, runs,
+                              neutral={c: 0.0 for c in fp})
+        curved += res["candidates"][0]["shape_untested"]
+    assert curved <= 4, curved
