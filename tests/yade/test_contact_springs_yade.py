@@ -17,6 +17,7 @@ import os
 import pytest
 
 from conftest import run_yade_probe
+from yade_probes import falling_columns
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ALPHA_KR, ALPHA_KTW = 0.25, 0.5
@@ -33,16 +34,7 @@ from yade.wrapper import Sphere
 p = P.resolve("specimen", "sample1", "smoke", sets=[f"material.alpha_kr={ALPHA_KR}", f"material.alpha_ktw={ALPHA_KTW}"])
 spec = spec_from_params(p)
 build_engines(spec, p)
-wall_mat = wall_material(spec, p, min(RADII))
-add_walls_box((0, 0, 0), (0.02, 0.02, 0.06), wall_mat, 0.005)
-centres, z = [], {0: 0.0, 1: 0.0}
-for k, r in enumerate(RADII):
-    col = k % 2
-    z[col] += r + 0.001
-    centres.append((0.0055 + 0.009 * col, 0.01, z[col]))
-    z[col] += r
-add_grains(spec, p, centres, RADII)
-set_time_step(p)
+''' + falling_columns() + r'''
 from yade import utils
 rows = []
 for step in range(int(round(2500 * 0.6 * utils.PWaveTimeStep() / O.dt))):   # the fall and landing

@@ -16,6 +16,7 @@ import sys
 import pytest
 
 from conftest import run_yade_probe
+from yade_probes import falling_columns
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
@@ -42,16 +43,7 @@ for conv in ("yade_min", "pfc_effective"):
     p = P.resolve("specimen", "sample1", "smoke", sets=sets)
     spec = spec_from_params(p)
     build_engines(spec, p)
-    walls = add_walls_box((0, 0, 0), (0.02, 0.02, 0.06), wall_material(spec, p, min(RADII)), 0.005)
-    # two columns of three spheres, gaps of 1 mm: contacts form while falling and on landing
-    centres, z = [], {0: 0.0, 1: 0.0}
-    for k, r in enumerate(RADII):
-        col = k % 2
-        z[col] += r + 0.001
-        centres.append((0.0055 + 0.009 * col, 0.01, z[col]))
-        z[col] += r
-    add_grains(spec, p, centres, RADII)
-    set_time_step(p)
+''' + falling_columns("    ") + r'''
     # the same simulated time whatever caps dt (2500 steps of 0.6 PWaveTimeStep: the fall and landing)
     from yade import utils
     n_steps = int(round(2500 * 0.6 * utils.PWaveTimeStep() / O.dt))
