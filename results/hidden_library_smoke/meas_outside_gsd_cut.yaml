@@ -1,28 +1,36 @@
 # scoria measurements file (schema: scoria.measurements)
 format_version: 1
-description: synthetic measurements from 4 run(s)
+description: synthetic measurements from 8 run(s)
 observables:
-- {name: angle_of_repose_deg, test: repose, sample: sample1, value: 37.97732930003023, sigma: 5.317912312411974,
+- {name: angle_of_repose_deg, test: repose, sample: sample1, value: 37.01436368308385, sigma: 3.5280430643829295,
   units: deg, kind: synthetic, source: 'scoria measurements from-runs: data-outside_gsd_cut-repose-s11,
-    data-outside_gsd_cut-repose-s12; noise file seed 5; 2026-12-23'}
-- {name: heap_height, test: repose, sample: sample1, value: 0.05671323555931057, sigma: 0.0101248126780038,
+    data-outside_gsd_cut-repose-s12, data-outside_gsd_cut-repose-s13, data-outside_gsd_cut-repose-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: heap_height, test: repose, sample: sample1, value: 0.06282499542595056, sigma: 0.009546767813027596,
   units: m, kind: synthetic, source: 'scoria measurements from-runs: data-outside_gsd_cut-repose-s11,
-    data-outside_gsd_cut-repose-s12; noise file seed 5; 2026-12-23'}
-- {name: heap_base_diameter, test: repose, sample: sample1, value: 0.14576351968823356, sigma: 0.01139637119226422,
+    data-outside_gsd_cut-repose-s12, data-outside_gsd_cut-repose-s13, data-outside_gsd_cut-repose-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: heap_base_diameter, test: repose, sample: sample1, value: 0.14194238148191388, sigma: 0.008854292753409933,
   units: m, kind: synthetic, source: 'scoria measurements from-runs: data-outside_gsd_cut-repose-s11,
-    data-outside_gsd_cut-repose-s12; noise file seed 5; 2026-12-23'}
-- {name: porosity, test: specimen, sample: sample1, value: 0.4577894523806552, sigma: 0.012599714282474828,
+    data-outside_gsd_cut-repose-s12, data-outside_gsd_cut-repose-s13, data-outside_gsd_cut-repose-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: porosity, test: specimen, sample: sample1, value: 0.4688907023806552, sigma: 0.01731926594624226,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-outside_gsd_cut-specimen-s11,
-    data-outside_gsd_cut-specimen-s12; noise file seed 5; 2026-12-23'}
-- {name: coordination_number_all, test: specimen, sample: sample1, value: 2.578500330140887, sigma: 0.09455319173524424,
+    data-outside_gsd_cut-specimen-s12, data-outside_gsd_cut-specimen-s13, data-outside_gsd_cut-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: coordination_number_all, test: specimen, sample: sample1, value: 2.60187250164299, sigma: 0.11560751966489986,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-outside_gsd_cut-specimen-s11,
-    data-outside_gsd_cut-specimen-s12; noise file seed 5; 2026-12-23'}
-- {name: rattler_fraction_all, test: specimen, sample: sample1, value: 0.26410382511728087, sigma: 0.035333166208259464,
+    data-outside_gsd_cut-specimen-s12, data-outside_gsd_cut-specimen-s13, data-outside_gsd_cut-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: rattler_fraction_all, test: specimen, sample: sample1, value: 0.2647100983605602, sigma: 0.04151156810441105,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-outside_gsd_cut-specimen-s11,
-    data-outside_gsd_cut-specimen-s12; noise file seed 5; 2026-12-23'}
-- {name: porosity_lower_half, test: specimen, sample: sample1, value: 0.5402620582921935, sigma: 0.02252543714996093,
+    data-outside_gsd_cut-specimen-s12, data-outside_gsd_cut-specimen-s13, data-outside_gsd_cut-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: porosity_lower_half, test: specimen, sample: sample1, value: 0.537523991512859, sigma: 0.016371762835040674,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-outside_gsd_cut-specimen-s11,
-    data-outside_gsd_cut-specimen-s12; noise file seed 5; 2026-12-23'}
-- {name: floor_load_fraction, test: specimen, sample: sample1, value: 0.9885547162490845, sigma: 0.017562152307098407,
+    data-outside_gsd_cut-specimen-s12, data-outside_gsd_cut-specimen-s13, data-outside_gsd_cut-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: floor_load_fraction, test: specimen, sample: sample1, value: 0.993148143335305, sigma: 0.01560802235580046,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-outside_gsd_cut-specimen-s11,
-    data-outside_gsd_cut-specimen-s12; noise file seed 5; 2026-12-23'}
+    data-outside_gsd_cut-specimen-s12, data-outside_gsd_cut-specimen-s13, data-outside_gsd_cut-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}

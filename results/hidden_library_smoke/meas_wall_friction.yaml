@@ -1,28 +1,36 @@
 # scoria measurements file (schema: scoria.measurements)
 format_version: 1
-description: synthetic measurements from 4 run(s)
+description: synthetic measurements from 8 run(s)
 observables:
-- {name: angle_of_repose_deg, test: repose, sample: sample1, value: 32.302018079636255, sigma: 3.1398764735837057,
+- {name: angle_of_repose_deg, test: repose, sample: sample1, value: 35.02036096390231, sigma: 3.716104701793009,
   units: deg, kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-repose-s11,
-    data-wall_friction-repose-s12; noise file seed 5; 2026-12-23'}
-- {name: heap_height, test: repose, sample: sample1, value: 0.05637313881806057, sigma: 0.003077082227673562,
-  units: m, kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-repose-s11, data-wall_friction-repose-s12;
-    noise file seed 5; 2026-12-23'}
-- {name: heap_base_diameter, test: repose, sample: sample1, value: 0.14474583348715866, sigma: 0.006389005140282474,
-  units: m, kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-repose-s11, data-wall_friction-repose-s12;
-    noise file seed 5; 2026-12-23'}
-- {name: porosity, test: specimen, sample: sample1, value: 0.46238695238065525, sigma: 0.02124906144986174,
+    data-wall_friction-repose-s12, data-wall_friction-repose-s13, data-wall_friction-repose-s14; sigma:
+    seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: heap_height, test: repose, sample: sample1, value: 0.057229585305328075, sigma: 0.0037409435666765837,
+  units: m, kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-repose-s11, data-wall_friction-repose-s12,
+    data-wall_friction-repose-s13, data-wall_friction-repose-s14; sigma: seed sd of 4 runs; noise file
+    seed 5; 2026-12-24'}
+- {name: heap_base_diameter, test: repose, sample: sample1, value: 0.1472907443249487, sigma: 0.0055114117293987895,
+  units: m, kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-repose-s11, data-wall_friction-repose-s12,
+    data-wall_friction-repose-s13, data-wall_friction-repose-s14; sigma: seed sd of 4 runs; noise file
+    seed 5; 2026-12-24'}
+- {name: porosity, test: specimen, sample: sample1, value: 0.4631832023806552, sigma: 0.020741181810992996,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-specimen-s11,
-    data-wall_friction-specimen-s12; noise file seed 5; 2026-12-23'}
-- {name: coordination_number_all, test: specimen, sample: sample1, value: 2.637505828113614, sigma: 0.10216117094744644,
+    data-wall_friction-specimen-s12, data-wall_friction-specimen-s13, data-wall_friction-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: coordination_number_all, test: specimen, sample: sample1, value: 2.6785793646792717, sigma: 0.11333793446082617,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-specimen-s11,
-    data-wall_friction-specimen-s12; noise file seed 5; 2026-12-23'}
-- {name: rattler_fraction_all, test: specimen, sample: sample1, value: 0.28059344077734294, sigma: 0.07985070739222808,
+    data-wall_friction-specimen-s12, data-wall_friction-specimen-s13, data-wall_friction-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: rattler_fraction_all, test: specimen, sample: sample1, value: 0.2518664073671433, sigma: 0.07089050250811015,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-specimen-s11,
-    data-wall_friction-specimen-s12; noise file seed 5; 2026-12-23'}
-- {name: porosity_lower_half, test: specimen, sample: sample1, value: 0.5232947784506305, sigma: 0.015456590222933725,
+    data-wall_friction-specimen-s12, data-wall_friction-specimen-s13, data-wall_friction-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: porosity_lower_half, test: specimen, sample: sample1, value: 0.5190826504729515, sigma: 0.01359311444087586,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-specimen-s11,
-    data-wall_friction-specimen-s12; noise file seed 5; 2026-12-23'}
-- {name: floor_load_fraction, test: specimen, sample: sample1, value: 0.9936980220295969, sigma: 0.02141695970559394,
+    data-wall_friction-specimen-s12, data-wall_friction-specimen-s13, data-wall_friction-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+- {name: floor_load_fraction, test: specimen, sample: sample1, value: 0.9922254874653657, sigma: 0.01675844152157154,
   units: '1', kind: synthetic, source: 'scoria measurements from-runs: data-wall_friction-specimen-s11,
-    data-wall_friction-specimen-s12; noise file seed 5; 2026-12-23'}
+    data-wall_friction-specimen-s12, data-wall_friction-specimen-s13, data-wall_friction-specimen-s14;
+    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
