@@ -191,3 +191,26 @@ def test_a_borderline_not_in_library_is_rerun_and_its_runs_join_the_plan(tmp_pat
     assert made == [(["clumps.sphericity=0.838"], study.MODEL_SEEDS), (["clumps.sphericity=0.85"], study.MODEL_SEEDS)]
     second = [a for c, a in calls if c == "diagnose" and "--rerun" not in a][1]
     assert any("fixed-clumps-clumps.sphericity=0.838-repose-s4" in a for a in second)
+
+
+def test_a_match_with_an_untested_shape_gets_the_level_that_tests_it(tmp_path, monkeypatch):
+    """The 4-data-seed clumps path: round 1 matches 0.836 on a 3-level plan with a curved response
+    (`shape_level` 0.868) and its rerun passes (chi2/dof 1.5, p 0.15), so the study adds the level
+    0.868 at the plan seeds and diagnoses again with the rerun's runs; round 2 (5 levels, no
+    shape_level) matches 0.845 and its rerun passes: done."""
+    diagnoses = []
+    for s, shape in [(0.836, 0.868), (0.845, None)]:
+        d = _diag("match", "clumps", "clumps.sphericity", s, [s - 0.02, s + 0.03])
+        d["candidates"][0].update(interval=[s - 0.01, s + 0.01], levels=[0.81, 0.9, 1.0], p_value=0.2)
+        if shape is not None:
+            d["shape_level"] = shape
+        diagnoses.append(d)
+    row, calls, made = _drive(tmp_path, monkeypatch, "clumps", iter(diagnoses), iter([1.5, 1.1]))
+    assert [x["verdict_after_rerun"] for x in row["rounds"]] == ["match", "match"]
+    assert row["rounds"][0]["added_level"] == "clumps.sphericity=0.868" and row["rounds"][1]["added_level"] is None
+    plan_seeds = tuple(int(s) for s in study.PLAN_SEEDS.split(","))
+    assert made == [(["clumps.sphericity=0.836"], study.MODEL_SEEDS), (["clumps.sphericity=0.868"], plan_seeds),
+                    (["clumps.sphericity=0.845"], study.MODEL_SEEDS)]
+    second = [a for c, a in calls if c == "diagnose" and "--rerun" not in a][1]
+    assert any("fixed-clumps-clumps.sphericity=0.836-repose-s4" in a for a in second)
+    assert row["ok"]
