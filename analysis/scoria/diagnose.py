@@ -195,7 +195,7 @@ class ResponseModel:
             self.piecewise = (self.lack_of_fit > 2 * (len(levels) - 3)) & ~self.banded
         # Three levels: the quadratic passes through all three level means, so no lack of fit can
         # refute it. Where the response is curved beyond the seed noise (the c2 of all the
-        # observables, chi2 of their t values, p < P_CURVED) a step between two levels fits the
+        # observables, one F test of their t values, p < P_CURVED) a step between two levels fits the
         # level means as well (the smoke column stands from some cohesion on; the lower-half
         # porosity of clump specimens fell 0.47 -> 0.43 between sphericity 0.84 and 0.86, inside
         # the plan's 0.81-0.9): the fit's interval is then also taken "between levels"
