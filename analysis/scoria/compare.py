@@ -23,6 +23,7 @@ import os
 import numpy as np
 from scipy import stats
 
+from .measurements import MIN_SD_RUNS, sd_ratio_range
 from .observables import CURVES, key_label, observable_key, simulated_statistic
 from .runs import group_by_test
 
@@ -162,6 +163,12 @@ def compare(observables, runs):
                        sigma_sim=ss.tolist(), residual=r.tolist(),
                        localisation=_localise(obs["name"], x, r, obs.get("x_units", CURVES[obs["name"]][2])))
         rows.append(row)
+    few = sorted({(r["key"][1], r["key"][2], r["n_runs"]) for r in rows if 2 <= r["n_runs"] < MIN_SD_RUNS})
+    for test, sample, n in few:
+        lo, hi = sd_ratio_range(n)
+        notes.append(f"{test} {sample}: the simulated sigmas are the seed scatter of {n} runs ({n - 1} dof; "
+                     f"90 % of such sds lie within {lo:.2f}-{hi:.2f} x the true one), so chi2 and p are "
+                     f"loose: give {MIN_SD_RUNS} or more seeds")
     measured_keys = {tuple(r["key"]) for r in rows}
     unmeasured = sorted({key_label((name, k[0], k[1])) for k, g in groups.items()
                          for rr in g for name in rr["values"] if (name, k[0], k[1]) not in measured_keys})

@@ -38,6 +38,20 @@ def test_residual_and_chi2_by_hand(tmp_path):
     assert res["p_value"] == pytest.approx(np.exp(-(r_n ** 2 + r_c ** 2) / 2))   # chi2_2 survival
 
 
+def test_few_runs_are_said_to_make_loose_sigmas(tmp_path):
+    from scoria.measurements import sd_ratio_range
+    obs = validate({"observables": [_obs(name="porosity", value=0.39, sigma=0.01)]})
+
+    def notes(n):
+        dirs = [make_run(tmp_path / f"n{n}", f"r{k}", values={"porosity": 0.40 + 0.01 * k}, seed=k) for k in range(n)]
+        return [x for x in compare(obs, load_all(dirs))["notes"] if "seed scatter of" in x]
+    lo, hi = sd_ratio_range(3)
+    assert notes(3) == [f"specimen sample1: the simulated sigmas are the seed scatter of 3 runs (2 dof; 90 % of "
+                        f"such sds lie within {lo:.2f}-{hi:.2f} x the true one), so chi2 and p are loose: give 4 "
+                        "or more seeds"]
+    assert notes(4) == []
+
+
 def test_single_run_uses_the_monte_carlo_interval(tmp_path):
     d = make_run(tmp_path, "one", values={"porosity": 0.40, "porosity_ci95": [0.40 - 0.0392, 0.40 + 0.0392]})
     res = compare(validate({"observables": [_obs(name="porosity", value=0.39, sigma=0.02)]}), load_all([d]))
