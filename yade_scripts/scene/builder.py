@@ -155,12 +155,13 @@ def rotational_time_step(params):
     moment = all(getattr(b.material, "momentRotationLaw", False) for b in spheres + walls)
     k = [b.material.young * b.shape.radius * b.material.poisson for b in spheres]
     k_p, r_max = max(k), max(b.shape.radius for b in spheres)
+    wall_alphas = {(w.material.alphaKr, w.material.alphaKtw) for w in walls}   # a cylinder has hundreds of facets
     omega2 = 0.0
     for b, k1 in zip(spheres, k):
         r1, mat = b.shape.radius, b.material
         alpha = max(mat.alphaKr, mat.alphaKtw) if moment else 0.0
-        alpha_wall = max((max(_harmonic(mat.alphaKr, w.material.alphaKr), _harmonic(mat.alphaKtw, w.material.alphaKtw))
-                          for w in walls), default=0.0) if moment else 0.0
+        alpha_wall = max((max(_harmonic(mat.alphaKr, a_kr), _harmonic(mat.alphaKtw, a_ktw))
+                          for a_kr, a_ktw in wall_alphas), default=0.0) if moment else 0.0
         inertia = 0.4 * (4.0 / 3.0 * math.pi * r1 ** 3 * mat.density) * r1 ** 2
         k_rot = max(2.0 * k1 * k_p / (k1 + k_p) * (alpha * r1 * r_max + r1 * r1),
                     2.0 * k1 * (alpha_wall + 1.0) * r1 * r1)
