@@ -18,7 +18,11 @@ reference's, cmc porosity within 0.002; Gamma(alpha), the porosity and N_c depth
 rattler fraction and the floor load within the seed scatter. Steps saved are printed per run.
 Runs not exported yet are listed as pending, not guessed at.
 
-3. forks (``--forks``; ``launch.py specimen --fork RUN``): each fork's end against the plain end of
+3. model changes (``--device`` runs without snapshots, e.g. both contact springs at 0.25): each
+   run's plain end against the reference's plain end of the same seed (the same cloud), paired,
+   and as groups; with the steps of each stage, device over reference.
+
+4. forks (``--forks``; ``launch.py specimen --fork RUN``): each fork's end against the plain end of
    the run it was forked from (found among --device/--reference by folder name), i.e. the same
    deposit and unloading with one final-stage setting changed; its final-stage steps over the
    source's.
@@ -200,9 +204,47 @@ def paired_group(diffs, ref_means, null=None):
     return out
 
 
+def stage_steps(folder):
+    """{stage name: steps} of a run (meta.yaml performance.stages), {} for older runs."""
+    stages = (meta_of(folder).get("performance") or {}).get("stages") or {}
+    return {k: int(v["steps"]) for k, v in stages.items() if v.get("steps") is not None}
+
+
+def model_change_pairs(runs):
+    """Device runs without snapshots (a model change, not an early stop) paired with the reference
+    run of the same seed: {device folder: {"reference", "paired" (device minus reference),
+    "steps_ratio", "stage_steps_ratio" {stage: ratio}}}."""
+    refs = {meta_of(f).get("seed"): f for f, r in runs.items() if r["role"] == "reference"}
+    out = {}
+    for f, r in runs.items():
+        if r["role"] != "device" or r["snapshots"]:
+            continue
+        ref = refs.get(meta_of(f).get("seed"))
+        if ref is None:
+            continue
+        d = {k: r["end"][k] - runs[ref]["end"][k] for k in SCALARS
+             if r["end"].get(k) is not None and runs[ref]["end"].get(k) is not None}
+        d.update({f"{k}_max_gap": curve_gap(runs[ref]["end"][k], r["end"][k]) for k in PROFILES})
+        sd, sr = stage_steps(f), stage_steps(ref)
+        out[f] = {"reference": ref, "paired": d, "steps_ratio": r["end"]["steps"] / runs[ref]["end"]["steps"],
+                  "stage_steps_ratio": {k: sd[k] / sr[k] for k in sd if sr.get(k)},
+                  "stage_steps": sd, "reference_stage_steps": sr}
+    return out
+
+
 def lever_of(changes):
     """A fork's lever as text: its changed keys except run.* (bookkeeping); 'none' for a null fork."""
     return ", ".join(f"{k}={v[1]}" for k, v in sorted(changes.items()) if not k.startswith("run.")) or "none"
+
+
+def print_comparison(cmp_):
+    """One line per quantity of :func:`group_comparison`: means, sds, difference, verdicts."""
+    for q, c in cmp_.items():
+        tol = ("" if "within_tolerance" not in c else
+               f"  tolerance {'met' if c['within_tolerance'] else 'NOT met'}")
+        print(f"{q:26s} {c['accelerated_mean']:8.4f} +- {c['accelerated_sd']:<7.2g} {c['reference_mean']:8.4f} +- "
+              f"{c['reference_sd']:<7.2g} diff {c['difference']:+8.4f} (2 se {c['two_se']:.3g}: "
+              f"{'within' if c['within_scatter'] else 'NOT within'}){tol}")
 
 
 def print_groups(title, groups):
@@ -296,12 +338,29 @@ def main(argv=None):
         summary["accelerated_vs_reference"][f] = cmp_
         print(f"\naccelerated (device runs stopped at F {f}; {len(acc)} seeds) against the reference "
               f"(plain end; {len(ref)} seeds)")
-        for q, c in cmp_.items():
-            tol = ("" if "within_tolerance" not in c else
-                   f"  tolerance {'met' if c['within_tolerance'] else 'NOT met'}")
-            print(f"{q:26s} {c['accelerated_mean']:8.4f} +- {c['accelerated_sd']:<7.2g} {c['reference_mean']:8.4f} +- "
-                  f"{c['reference_sd']:<7.2g} diff {c['difference']:+8.4f} (2 se {c['two_se']:.3g}: "
-                  f"{'within' if c['within_scatter'] else 'NOT within'}){tol}")
+        print_comparison(cmp_)
+    ends = [r["end"] for r in runs.values() if r["role"] == "device" and not r["snapshots"]]
+    if ends and ref:
+        cmp_ = group_comparison(ends, ref)
+        pairs = model_change_pairs(runs)
+        summary["model_change"] = {"groups": cmp_, "pairs": pairs}
+        print(f"\nmodel change (device runs' plain ends; {len(ends)} seeds) against the reference "
+              f"(plain ends; {len(ref)} seeds)")
+        print_comparison(cmp_)
+        if pairs:
+            print(f"{'pair (device minus reference)':36s} {'dN_c cmc':>9s} {'dN_c all':>9s} {'dn cmc':>8s} "
+                  f"{'d rattl':>8s} {'d floor':>8s} {'n prof':>7s} {'Nc prof':>7s} {'Gamma':>7s} {'steps':>6s}  per stage")
+            for f, pr in pairs.items():
+                p = pr["paired"]
+                st = ", ".join(f"{k.replace('specimen ', '')} {v:.2f}" for k, v in pr["stage_steps_ratio"].items())
+                print(f"{os.path.basename(f):36s} {p.get('coordination_number', float('nan')):9.4f}"
+                      f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
+                      f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
+                      f" {p['porosity_profile_max_gap']:7.4f} {p['coordination_profile_max_gap']:7.3f}"
+                      f" {p['gamma_alpha_max_gap']:7.3f} {pr['steps_ratio']:6.2f}  {st}")
+            summary["model_change"]["paired"] = paired_group([pr["paired"] for pr in pairs.values()], {
+                q: stats([r[q] for r in ref if r.get(q) is not None])[0] for q in TOLERANCE})
+            print_groups("model change, paired by seed", {"device minus reference": summary["model_change"]["paired"]})
     if forks:
         print("\nforks (fork minus the plain end of its source: same deposit and unloading)")
         print(f"{'fork':30s} {'changed':34s} {'dN_c cmc':>9s} {'dN_c all':>9s} {'dn cmc':>8s} "

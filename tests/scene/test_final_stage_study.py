@@ -1,0 +1,57 @@
+"""studies/final_stage_study.py on archived runs (meta.yaml + analysis.json, no packing): a model
+change (device runs without snapshots) is paired with the reference run of the same seed, and its
+tolerance verdicts and step ratios per stage follow the numbers it was given."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ARCHIVE = os.path.join(ROOT, "results", "final_stage_quick")
+
+
+def _copy(src, dst, shift=None, steps_factor=1.0):
+    """An archived run, its analysis shifted (porosity by +shift[0], N_c cmc by x shift[1]) and its
+    stages' steps scaled, as a model change that did exactly that would leave it."""
+    os.makedirs(os.path.join(dst, "analysis"))
+    meta = yaml.safe_load(open(os.path.join(src, "meta.yaml")))
+    for st in meta["performance"]["stages"].values():
+        st["steps"] = int(round(st["steps"] * steps_factor))
+    meta["steps"] = sum(st["steps"] for st in meta["performance"]["stages"].values())
+    yaml.safe_dump(meta, open(os.path.join(dst, "meta.yaml"), "w"))
+    a = json.load(open(os.path.join(src, "analysis", "analysis.json")))
+    if shift:
+        a["porosity"] += shift[0]
+        a["coordination_number"] *= shift[1]
+    json.dump(a, open(os.path.join(dst, "analysis", "analysis.json"), "w"))
+    return dst
+
+
+@pytest.mark.skipif(not os.path.isdir(os.path.join(ARCHIVE, "sample1_seed1")), reason="no archived runs")
+def test_model_change_is_paired_by_seed_and_judged_on_the_stated_tolerance(tmp_path):
+    seeds = (1, 2, 3)
+    ref = [_copy(os.path.join(ARCHIVE, f"sample1_seed{s}"), str(tmp_path / f"ref{s}")) for s in seeds]
+    dev = [_copy(os.path.join(ARCHIVE, f"sample1_seed{s}"), str(tmp_path / f"dev{s}"), (0.001, 1.02), 0.5)
+           for s in seeds]
+    res = subprocess.run([sys.executable, os.path.join(ROOT, "studies", "final_stage_study.py"),
+                          "--device", *dev, "--reference", *ref, "--out", str(tmp_path / "out")],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    mc = json.load(open(tmp_path / "out" / "summary.json"))["model_change"]
+    assert set(mc["pairs"]) == set(dev)
+    for d, s in zip(dev, seeds):
+        p = mc["pairs"][d]
+        assert p["reference"] == str(tmp_path / f"ref{s}")
+        assert p["paired"]["porosity"] == pytest.approx(0.001, abs=1e-12)
+        assert p["steps_ratio"] == pytest.approx(0.5, rel=1e-3)
+        assert set(p["stage_steps_ratio"]) == {"specimen deposit", "specimen unload", "specimen at real density"}
+    g = mc["groups"]
+    assert g["porosity"]["within_tolerance"] and not g["coordination_number"]["within_tolerance"]
+    assert mc["paired"]["coordination_number"]["within_tolerance"] is False    # +2 % > 1 %
+    assert mc["paired"]["porosity"]["within_tolerance"] is True                 # 0.001 <= 0.002
+    assert "model change (device runs' plain ends; 3 seeds)" in res.stdout
+    shutil.rmtree(tmp_path / "out")
