@@ -6,7 +6,13 @@ runs are given, else the run's own Monte Carlo sigma. The normalised residual of
 
     r_j = (sim_j - meas_j) / sqrt(sigma_meas_j^2 + sigma_sim_j^2)
 
-and chi^2 = sum r_j^2 over all points, dof = number of points, p = P(chi^2_dof > chi^2).
+When a sigma is itself estimated (the simulated seed scatter of n runs: n - 1 dof; a measured
+sigma with ``sigma_dof``), r_j follows Student's t, not a normal law: its Welch-Satterthwaite
+dof is nu_j = (s_m^2 + s_s^2)^2 / (s_m^4 / dof_m + s_s^4 / dof_s), and the residual reported
+and summed is the normal quantile of the same tail probability, z_j = Phi^-1(F_t(r_j; nu_j))
+(|z_j| <= |r_j|; ``residual_raw`` keeps r_j). Plugging 2-3 runs' sds in as exact failed
+consistent models several times the nominal rate (tests/analysis/test_compare.py). Then
+chi^2 = sum z_j^2 over all points, dof = number of points, p = P(chi^2_dof > chi^2).
 The model *fails* when p < ``P_FAIL`` (0.01). Curves are interpolated onto the measured x and
 the stretches where |r| > 2 are reported ("gamma_alpha under-predicted for alpha_deg in [60, 90]").
 
@@ -34,6 +40,36 @@ R_LOCAL = 2.0
 def p_value(chi2, dof):
     """Probability that chi^2 with ``dof`` degrees of freedom exceeds ``chi2`` (1 if dof <= 0)."""
     return float(stats.chi2.sf(chi2, dof)) if dof > 0 else 1.0
+
+
+def t_calibrated(r, var_meas, dof_meas, var_sim, dof_sim):
+    """Normal-equivalent residuals and the Welch-Satterthwaite dof of their denominator.
+
+    ``r = (sim - meas) / sqrt(var_meas + var_sim)`` with each variance estimated on its ``dof``
+    (``inf`` for a sigma taken as exact). Returns ``(z, nu)``: ``z`` has the tail probability of
+    ``r`` under Student's t with ``nu`` dof, as a standard normal deviate (``z = r`` where ``nu``
+    is infinite). Arrays broadcast.
+
+    >>> z, nu = t_calibrated(3.0, 0.0, float("inf"), 1.0, 1)   # t_1 (Cauchy): P(T > 3) = 0.102
+    >>> round(float(nu), 3), round(float(z), 3)
+    (1.0, 1.268)
+    >>> [round(float(v), 3) for v in t_calibrated(2.0, 1.0, float("inf"), 1.0, float("inf"))]
+    [2.0, inf]
+    """
+    r, vm, vs = (np.asarray(v, float) for v in (r, var_meas, var_sim))
+    dm, ds = np.asarray(dof_meas, float), np.asarray(dof_sim, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        den = np.where(np.isinf(dm), 0.0, vm ** 2 / dm) + np.where(np.isinf(ds), 0.0, vs ** 2 / ds)
+        nu = np.where(den > 0, (vm + vs) ** 2 / np.where(den > 0, den, 1.0), np.inf)
+    r, nu = np.broadcast_arrays(r, nu)
+    z = r.astype(float).copy()
+    finite = np.isfinite(nu)
+    if finite.any():
+        tail = stats.t.sf(np.abs(r[finite]), nu[finite])
+        # beyond ~1e-300 the tail underflows: keep r there (such a point fails either way)
+        zz = np.where(tail > 1e-300, stats.norm.isf(np.maximum(tail, 1e-300)), np.abs(r[finite]))
+        z[finite] = np.sign(r[finite]) * zz
+    return (z, nu) if z.ndim else (float(z), float(nu))
 
 
 def effects_label(effects):
@@ -97,7 +133,8 @@ def simulated_points(obs, group):
 
     Returns a dict of arrays ``x`` (None for scalars), ``meas``, ``sigma_meas``, ``sim`` (mean
     over the runs, interpolated onto the measured x), ``sigma_sim`` (uncertainty of that mean),
-    ``scatter`` (one run's seed-to-seed sigma), ``n_runs`` and ``note``; or a string saying why
+    ``scatter`` (one run's seed-to-seed sigma), ``dof_meas`` (the measured sigma's ``sigma_dof``,
+    inf when not given), ``n_runs`` and ``note``; or a string saying why
     there is no simulation counterpart.
     """
     key = observable_key(obs)
@@ -110,6 +147,7 @@ def simulated_points(obs, group):
     note = ""
     if x_sim is None:
         return {"x": None, "meas": np.array([obs["value"]]), "sigma_meas": np.array([obs["sigma"]]),
+                "dof_meas": np.array([float(obs.get("sigma_dof", np.inf))]),
                 "sim": np.array([mean]), "sigma_sim": np.array([sig_mean]),
                 "scatter": np.array([scatter]), "n_runs": n_runs, "note": note}
     x = np.asarray(obs["x"], float)
@@ -125,6 +163,7 @@ def simulated_points(obs, group):
         return np.interp(x, x_sim, np.broadcast_to(np.asarray(v, float), x_sim.shape))
     return {"x": x, "meas": np.asarray(obs["y"], float)[inside],
             "sigma_meas": np.asarray(obs["sigma"], float)[inside], "sim": on_x(mean),
+            "dof_meas": np.broadcast_to(np.asarray(obs.get("sigma_dof", np.inf), float), inside.shape)[inside],
             "sigma_sim": on_x(sig_mean), "scatter": on_x(scatter), "n_runs": n_runs, "note": note}
 
 
@@ -149,26 +188,32 @@ def compare(observables, runs):
             notes.append(pts["note"])
         x, meas, sm, sim, ss, n_runs = (pts[k] for k in ("x", "meas", "sigma_meas", "sim", "sigma_sim", "n_runs"))
         source = "seed-to-seed standard error" if n_runs >= 2 else "Monte Carlo sigma of the run"
-        r = (sim - meas) / np.sqrt(sm ** 2 + ss ** 2)
+        raw = (sim - meas) / np.sqrt(sm ** 2 + ss ** 2)
+        r, nu = t_calibrated(raw, sm ** 2, pts["dof_meas"], ss ** 2, n_runs - 1 if n_runs >= 2 else np.inf)
+        r, nu = np.atleast_1d(r), np.atleast_1d(nu)
+        nu_out = [float(v) if np.isfinite(v) else None for v in nu]
         row = {"observable": key_label(key), "key": list(key), "name": obs["name"],
                "units": obs.get("units", ""), "kind": obs.get("kind"), "n_runs": n_runs,
                "runs": [rr["id"] for rr in group if obs["name"] in rr["values"]],
                "sim_sigma_source": source, "chi2": float(np.sum(r ** 2)), "n_points": int(r.size)}
         if x is None:
             row.update(measured=float(meas[0]), sigma_meas=float(sm[0]), simulated=float(sim[0]),
-                       sigma_sim=float(ss[0]), residual=float(r[0]))
+                       sigma_sim=float(ss[0]), residual=float(r[0]), residual_raw=float(raw[0]),
+                       residual_dof=nu_out[0])
         else:
             row.update(x=x.tolist(), x_units=obs.get("x_units", CURVES[obs["name"]][2]),
                        measured=meas.tolist(), sigma_meas=sm.tolist(), simulated=sim.tolist(),
-                       sigma_sim=ss.tolist(), residual=r.tolist(),
+                       sigma_sim=ss.tolist(), residual=r.tolist(), residual_raw=raw.tolist(),
+                       residual_dof=nu_out,
                        localisation=_localise(obs["name"], x, r, obs.get("x_units", CURVES[obs["name"]][2])))
         rows.append(row)
     few = sorted({(r["key"][1], r["key"][2], r["n_runs"]) for r in rows if 2 <= r["n_runs"] < MIN_SD_RUNS})
     for test, sample, n in few:
         lo, hi = sd_ratio_range(n)
         notes.append(f"{test} {sample}: the simulated sigmas are the seed scatter of {n} runs ({n - 1} dof; "
-                     f"90 % of such sds lie within {lo:.2f}-{hi:.2f} x the true one), so chi2 and p are "
-                     f"loose: give {MIN_SD_RUNS} or more seeds")
+                     f"90 % of such sds lie within {lo:.2f}-{hi:.2f} x the true one): the residuals are "
+                     f"taken as Student's t (residual_dof), so a misfit must be larger to show: give "
+                     f"{MIN_SD_RUNS} or more seeds")
     measured_keys = {tuple(r["key"]) for r in rows}
     unmeasured = sorted({key_label((name, k[0], k[1])) for k, g in groups.items()
                          for rr in g for name in rr["values"] if (name, k[0], k[1]) not in measured_keys})

@@ -10,6 +10,7 @@ A measurements file is YAML::
         sample: sample1             # a GSD in params/samples/
         value: 0.39                 # scalars: value; curves: x and y arrays instead
         sigma: 0.01                 # one standard deviation, scalar or one per point
+        sigma_dof: 3                # optional: sigma is an estimate on this many dof (absent: exact)
         units: "1"
         kind: reference_simulation  # laboratory | reference_simulation | synthetic
         source: "paper, Table 2"
@@ -183,6 +184,16 @@ def validate(doc, path="<measurements>", lines=None, require_version=False):
             if entry["sigma"] <= 0:
                 raise ScoriaInputError(f"{where}: field 'sigma': must be > 0 (got {entry['sigma']})")
             _check_range(name, [entry["value"]], where, "value")
+        if "sigma_dof" in raw:
+            n_pts = len(entry["x"]) if name in CURVES else 1
+            dofs = (_number_list(raw["sigma_dof"], where, "sigma_dof")
+                    if isinstance(raw["sigma_dof"], (list, tuple)) else [_number(raw["sigma_dof"], where, "sigma_dof")])
+            if len(dofs) not in (1, n_pts):
+                raise ScoriaInputError(f"{where}: field 'sigma_dof': has {len(dofs)} values, expected 1 or {n_pts}")
+            if any(d < 1 for d in dofs):
+                raise ScoriaInputError(f"{where}: field 'sigma_dof': the dof of an estimated sigma is >= 1 "
+                                       f"(the sd of n runs has n - 1; leave it out for an exact sigma)")
+            entry["sigma_dof"] = (dofs * n_pts if len(dofs) == 1 else dofs) if name in CURVES else dofs[0]
         if samples is not None and raw["sample"] not in samples:
             raise ScoriaInputError(f"{where}: field 'sample': {raw['sample']!r} is not a sample of "
                                    f"params/samples/ (known: {', '.join(samples)})")
@@ -350,10 +361,18 @@ def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skippe
             sigma = np.asarray(scatter, float)
             extra = _noise_sigma(noise, key, x, mean)
             value = np.asarray(mean, float).copy()
+            n_sd = len([r for r in group if name in r["values"]])
+            # the seed sd of n runs is an estimate on n - 1 dof; exact noise added to it raises the
+            # dof of the sum (Welch-Satterthwaite), so compare can take the residual as Student's t
+            dof = np.full(np.shape(sigma), float(n_sd - 1)) if n_sd >= 2 else None
             if extra is not None:
                 extra = np.asarray(extra, float)
                 value = value + rng.normal(0.0, 1.0, np.shape(value)) * extra
-                sigma = np.sqrt(sigma ** 2 + extra ** 2)
+                total = np.sqrt(sigma ** 2 + extra ** 2)
+                if dof is not None:
+                    with np.errstate(divide="ignore"):
+                        dof = np.where(sigma > 0, total ** 4 / np.maximum(sigma, 1e-300) ** 4 * dof, np.inf)
+                sigma = total
             if np.any(sigma <= sigma_floor) and not names:
                 if skipped is not None:
                     skipped.append(f"{key_label(key)} (no seed scatter or Monte Carlo sigma)")
@@ -370,7 +389,8 @@ def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skippe
                 entry.update(x=[float(v) for v in x], y=[float(v) for v in value],
                              sigma=[float(v) for v in sigma], x_units=CURVES[name][2])
                 entry["units"] = CURVES[name][3]
-            n_sd = len([r for r in group if name in r["values"]])
+            if dof is not None and np.all(np.isfinite(dof)):
+                entry["sigma_dof"] = float(dof) if x is None else [float(v) for v in dof]
             entry.update(kind="synthetic", source=f"scoria measurements from-runs: {ids}"
                          + (f"; sigma: seed sd of {n_sd} runs" if n_sd >= 2 else "; sigma: Monte Carlo")
                          + (f"; noise {noise[0]} seed {seed}" if noise else "")

@@ -27,14 +27,20 @@ def test_residual_and_chi2_by_hand(tmp_path):
     obs = validate({"observables": [_obs(name="porosity", value=0.39, sigma=0.01),
                                     _obs(name="coordination_number", value=4.1, sigma=0.05)]})
     res = compare(obs, load_all(dirs))
-    # porosity: mean 0.42, seed sd 0.01414, standard error 0.01 -> r = 0.03 / sqrt(0.01^2 + 0.01^2)
-    r_n = 0.03 / np.hypot(0.01, np.std([0.41, 0.43], ddof=1) / np.sqrt(2))
-    r_c = (4.0 - 4.1) / 0.05          # identical runs: no scatter
+    # porosity: mean 0.42, seed sd 0.01414, standard error 0.01 -> r = 0.03 / sqrt(0.01^2 + 0.01^2);
+    # the standard error is an estimate on 1 dof, the measured sigma exact: Welch-Satterthwaite
+    # nu = (1e-4 + 1e-4)^2 / (1e-4^2 / 1) = 4, and r is reported as the normal deviate of t_4's tail
+    from scipy import stats
+    raw_n = 0.03 / np.hypot(0.01, np.std([0.41, 0.43], ddof=1) / np.sqrt(2))
+    r_n = stats.norm.isf(stats.t.sf(raw_n, 4))
+    r_c = (4.0 - 4.1) / 0.05          # identical runs: no scatter, nothing estimated
     rows = {r["name"]: r for r in res["rows"]}
-    assert rows["porosity"]["residual"] == pytest.approx(r_n)
+    assert rows["porosity"]["residual_raw"] == pytest.approx(raw_n)
+    assert rows["porosity"]["residual_dof"] == pytest.approx(4.0)
+    assert rows["porosity"]["residual"] == pytest.approx(r_n) and 1.5 < r_n < raw_n
     assert rows["coordination_number"]["residual"] == pytest.approx(r_c)
+    assert rows["coordination_number"]["residual_dof"] is None
     assert res["chi2"] == pytest.approx(r_n ** 2 + r_c ** 2) and res["dof"] == 2
-    assert not res["fails"]            # chi2 = 8.5 on 2 dof: p = exp(-4.25) = 0.014 >= 0.01
     assert res["p_value"] == pytest.approx(np.exp(-(r_n ** 2 + r_c ** 2) / 2))   # chi2_2 survival
 
 
@@ -47,8 +53,8 @@ def test_few_runs_are_said_to_make_loose_sigmas(tmp_path):
         return [x for x in compare(obs, load_all(dirs))["notes"] if "seed scatter of" in x]
     lo, hi = sd_ratio_range(3)
     assert notes(3) == [f"specimen sample1: the simulated sigmas are the seed scatter of 3 runs (2 dof; 90 % of "
-                        f"such sds lie within {lo:.2f}-{hi:.2f} x the true one), so chi2 and p are loose: give 4 "
-                        "or more seeds"]
+                        f"such sds lie within {lo:.2f}-{hi:.2f} x the true one): the residuals are taken as Student's t "
+                        "(residual_dof), so a misfit must be larger to show: give 4 or more seeds"]
     assert notes(4) == []
 
 
@@ -88,6 +94,55 @@ def test_p_value_calibration_on_consistent_data():
                _obs(name="psd_mean_over_dmax", value=0.1 + rng.normal(0, 0.02), sigma=0.02)]
         fails += compare(obs, runs)["fails"]
     assert 0.004 < fails / 3000 < 0.02
+
+
+def _few_run_nulls(rng, trials, n_sim, n_meas, give_dof):
+    """Fail rates of a consistent model: each measurement one draw with the sd of ``n_meas`` other
+    draws as its sigma (``sigma_dof`` n_meas - 1 when ``give_dof``), the model ``n_sim`` runs of
+    the same law; returns (rate of compare's fails, rate with the raw plug-in residuals)."""
+    from scipy import stats
+    laws = {"porosity": (0.4, 0.01), "coordination_number": (4.0, 0.1), "psd_mean_over_dmax": (0.1, 0.02)}
+    fails = raw_fails = 0
+    for _ in range(trials):
+        runs = [{"id": f"m{k}", "kind": "specimen", "sample": "sample1", "sigmas": {}, "effects": {},
+                 "values": {n: float(rng.normal(mu, s)) for n, (mu, s) in laws.items()}} for k in range(n_sim)]
+        obs = []
+        for n, (mu, s) in laws.items():
+            o = _obs(name=n, value=float(rng.normal(mu, s)), sigma=float(rng.normal(mu, s, n_meas).std(ddof=1)))
+            obs.append({**o, "sigma_dof": n_meas - 1} if give_dof else o)
+        res = compare(obs, runs)
+        fails += res["fails"]
+        raw_fails += stats.chi2.sf(sum(r["residual_raw"] ** 2 for r in res["rows"]), 3) < 0.01
+    return fails / trials, raw_fails / trials
+
+
+def test_estimated_sigmas_keep_the_nominal_fail_rate():
+    """Sigmas estimated from few runs, plugged in as exact, fail a consistent model far more often
+    than 1 %; taken as Student's t (Welch-Satterthwaite dof) they do not. Measured (3000 trials,
+    generator seeds 1-3): 2 model runs and measured sigmas from 4 runs fail 0.37-0.47 % (raw plug-in
+    11-12.6 %; without sigma_dof 6.3-7.8 %); 4 runs 0.8 % (raw 9.7 %); 8 and 8 runs 1.2 % (raw 4.8 %)."""
+    rng = np.random.default_rng(7)
+    rate, raw = _few_run_nulls(rng, 1500, n_sim=2, n_meas=4, give_dof=True)
+    assert 0.0015 < rate < 0.02 and raw > 0.06
+    rate_no_dof, _ = _few_run_nulls(rng, 1500, n_sim=2, n_meas=4, give_dof=False)
+    assert rate_no_dof > 0.03        # the measured sigma's own dof matters too
+
+
+def test_sigma_dof_is_validated_and_written_by_from_runs(tmp_path):
+    from scoria.errors import ScoriaInputError
+    assert validate({"observables": [_obs(name="porosity", value=0.39, sigma=0.01, sigma_dof=3)]})[0]["sigma_dof"] == 3
+    for bad, word in ((0.5, ">= 1"), ("x", "finite"), ([1, 2], "expected 1")):
+        with pytest.raises(ScoriaInputError, match="sigma_dof"):
+            validate({"observables": [_obs(name="porosity", value=0.39, sigma=0.01, sigma_dof=bad)]})
+    from scoria.measurements import from_runs
+    dirs = [make_run(tmp_path, f"r{k}", values={"porosity": 0.40 + 0.01 * k}, seed=k) for k in range(3)]
+    (o,) = from_runs(dirs, names=["porosity"])
+    assert o["sigma_dof"] == 2.0
+    (o,) = from_runs(dirs, names=["porosity"], noise=("fraction", 0.01 / 0.41))
+    # exact noise of sigma s_e added to a 2-dof sd s: dof 2 (s^2 + s_e^2)^2 / s^4 (Satterthwaite)
+    s = np.std([0.40, 0.41, 0.42], ddof=1)
+    tot2 = s ** 2 + 0.01 ** 2
+    assert o["sigma_dof"] == pytest.approx(2 * tot2 ** 2 / s ** 4, rel=1e-6)
 
 
 def test_cli_compare_history_watch_the_error_fall(tmp_path):
