@@ -302,13 +302,20 @@ def p_value(chi2, dof):
     return float(stats.chi2.sf(chi2, dof)) if dof > 0 else 1.0
 
 
-def _chi2_terms(pred, var, meas, sigma):
-    return (pred - meas) ** 2 / (sigma ** 2 + var)
+def _chi2_terms(pred, var, meas, sigma, sigma_dof=None):
+    """(pred - meas)^2 / (sigma^2 + var) per point; with ``sigma_dof`` (the measured sigmas'
+    dof, inf = exact) the t-calibrated square of :func:`scoria.compare.t_calibrated`, the
+    prediction's variance taken as exact (it pools the seed scatter of every plan group)."""
+    if sigma_dof is None or np.all(np.isinf(sigma_dof)):
+        return (pred - meas) ** 2 / (sigma ** 2 + var)
+    from .compare import t_calibrated
+    r = (pred - meas) / np.sqrt(sigma ** 2 + var)
+    return t_calibrated(r, sigma ** 2, sigma_dof, var, np.inf)[0] ** 2
 
 
-def _band_terms(lo, hi, var, meas, sigma):
+def _band_terms(lo, hi, var, meas, sigma, sigma_dof=None):
     """chi^2 terms of measurements against a band of predictions: zero inside it."""
-    return _chi2_terms(np.clip(meas, lo, hi), var, meas, sigma)
+    return _chi2_terms(np.clip(meas, lo, hi), var, meas, sigma, sigma_dof)
 
 
 def search_grid(model, mode, bounds, points):
@@ -332,16 +339,17 @@ def search_grid(model, mode, bounds, points):
     return np.linspace(lo, hi, points if hi > lo else 1)
 
 
-def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
+def fit_candidate(model, meas, sigma, mode="anchored", bounds=None, sigma_dof=None):
     """Best strength of one candidate: dict with ``strength``, ``strength_sigma``, ``interval``,
     ``chi2``, ``terms`` (per point), ``at_edge`` (the interval touches the explored range).
 
     ``mode``: "anchored" (the baseline is the strength s0: extrapolate away from it),
     "unanchored" (a candidate with context, fitted to its own runs: extrapolate both ways) or
     "categorical" (judged at its level, s = 1, only). ``bounds`` (lo, hi), either None: the
-    physical range the search never leaves (an effect's range; >= 0 for a key whose values are)."""
+    physical range the search never leaves (an effect's range; >= 0 for a key whose values are).
+    ``sigma_dof``: the measured sigmas' dof (None: exact), see :func:`_chi2_terms`."""
     grid = search_grid(model, mode, bounds, GRID_POINTS)
-    chi = np.array([_band_terms(*model.band(s), meas, sigma).sum() for s in grid])
+    chi = np.array([_band_terms(*model.band(s), meas, sigma, sigma_dof).sum() for s in grid])
     # a band can make chi2 flat over a stretch: the best strength is the middle of the minima
     ties = np.flatnonzero(chi <= chi.min() + 1e-9 * max(1.0, chi.min()))
     k = int(ties[len(ties) // 2])
@@ -360,7 +368,8 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
         # observables alone, or the bands kept, the truth stayed outside the 95 % interval in 90
         # of 90 trials). Joined, so the interval never rests on a shape 3 levels cannot test.
         every = np.ones(len(meas), bool)
-        free = np.array([_band_terms(*model.band(s, every, banded=False), meas, sigma).sum() for s in grid])
+        free = np.array([_band_terms(*model.band(s, every, banded=False), meas, sigma, sigma_dof).sum()
+                         for s in grid])
         inside, inside95 = inside | (free <= free.min() + 1.0), inside95 | (free <= free.min() + 4.0)
         left, right = int(np.argmax(inside)), int(len(grid) - 1 - np.argmax(inside[::-1]))
     left95, right95 = int(np.argmax(inside95)), int(len(grid) - 1 - np.argmax(inside95[::-1]))
@@ -380,12 +389,12 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None):
             "disjoint": disjoint, "shape_untested": untested,
             "strength_sigma": float(abs(grid[right] - grid[left]) / 2),
             "at_edge": bool(len(grid) > 1 and (left == 0 or right == len(grid) - 1)),
-            "chi2": float(chi[k]), "terms": _chi2_terms(pred, var, meas, sigma), "prediction": pred,
+            "chi2": float(chi[k]), "terms": _chi2_terms(pred, var, meas, sigma, sigma_dof), "prediction": pred,
             "prediction_var": var}
 
 
 def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observable_of=None,
-                    extra=None, categorical=(), bounds=None):
+                    extra=None, categorical=(), bounds=None, sigma_dof=None):
     """Rank candidate effects by how well each explains the measurements (see module doc).
 
     Parameters
@@ -398,6 +407,9 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
         the baseline is not on the candidate's curve, which is fitted to its own runs).
     categorical : names of on/off candidates: their runs are at s = 1 (neutral 0), judged there.
     bounds : {name: (lo, hi)} physical ranges of the strengths (None ends: open), see fit_candidate.
+    sigma_dof : optional array J, the dof each measured sigma was estimated on (inf: exact); the
+        baseline's terms are then those of ``scoria compare`` (Student's t with the measured and
+        the baseline's seed-scatter dof), the candidates' with the measured dof.
     observable_of : list of J observable names (groups points into observables for the
         fixes/worsens lists; default = labels).
     extra : optional (labels_x, baseline_x (n, K), {name: [(s, x[K])]}) of observables the runs
@@ -413,7 +425,14 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
     observable_of = list(observable_of or labels)
     b_scatter = baseline.std(axis=0, ddof=1) if len(baseline) >= 2 else np.zeros(J)
     b_mean = baseline.mean(axis=0)
-    b_terms = (b_mean - meas) ** 2 / (sigma ** 2 + b_scatter ** 2 / len(baseline))
+    sigma_dof = None if sigma_dof is None else np.broadcast_to(np.asarray(sigma_dof, float), meas.shape)
+    # the same terms as scoria compare's on the baseline runs (its seed scatter on n - 1 dof), so
+    # nothing_missing here is a compare that passes
+    from .compare import t_calibrated
+    b_var = b_scatter ** 2 / len(baseline)
+    b_terms = t_calibrated((b_mean - meas) / np.sqrt(sigma ** 2 + b_var), sigma ** 2,
+                           np.inf if sigma_dof is None else sigma_dof, b_var,
+                           len(baseline) - 1 if len(baseline) >= 2 else np.inf)[0] ** 2
     chi2_base = float(b_terms.sum())
     p_base = p_value(chi2_base, J)
     results = []
@@ -425,7 +444,7 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
         else:
             mode = "categorical" if name in categorical else "anchored"
             model = ResponseModel([(float(s0), y) for y in baseline] + list(pts), float(s0), b_scatter)
-        fit = fit_candidate(model, meas, sigma, mode, (bounds or {}).get(name))
+        fit = fit_candidate(model, meas, sigma, mode, (bounds or {}).get(name), sigma_dof)
         fixes, worsens = [], []
         for obs in dict.fromkeys(observable_of):
             idx = [j for j in range(J) if observable_of[j] == obs]
@@ -449,7 +468,7 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
            "thresholds": {"p_accept": P_ACCEPT, "dchi2_decisive": DCHI2_DECISIVE}}
     # two changes together (scoria.pairs), only when the baseline fails: a proposal for the next run
     from .pairs import fit_pairs, pair_verdict
-    out["pairs"] = [] if p_base >= P_ACCEPT else fit_pairs(results, b_mean, meas, sigma, bounds)
+    out["pairs"] = [] if p_base >= P_ACCEPT else fit_pairs(results, b_mean, meas, sigma, bounds, sigma_dof)
     out["pair_verdict"], out["pair_message"] = pair_verdict(out["pairs"], results[0]["chi2"] if results else chi2_base)
     good = [r for r in results if r["acceptable"]]
     dofs = [r["model"].scatter_dof for r in results]
@@ -689,11 +708,11 @@ def _rows(runs):
 
 def _vector(observables, row):
     """Measured and simulated point vectors of one replicate (a list of runs, one per group):
-    ``(sim, meas, sigma, labels, observable names, (test, sample) per point)``."""
+    ``(sim, meas, sigma, labels, observable names, (test, sample) per point, sigma_dof)``."""
     from .compare import simulated_points
     from .runs import group_by_test
     groups = group_by_test(row)
-    sim, meas, sigma, labels, names, where = [], [], [], [], [], []
+    sim, meas, sigma, labels, names, where, dof = [], [], [], [], [], [], []
     from .observables import key_label, observable_key
     for obs in observables:
         pts = simulated_points(obs, groups.get((obs["test"], obs["sample"])))
@@ -703,13 +722,14 @@ def _vector(observables, row):
         sim.extend(pts["sim"])
         meas.extend(pts["meas"])
         sigma.extend(pts["sigma_meas"])
+        dof.extend(pts["dof_meas"])
         if pts["x"] is None:
             labels.append(lab)
         else:
             labels.extend(f"{lab} at {v:g} {obs.get('x_units', '')}".rstrip() for v in pts["x"])
         names.extend([lab] * len(pts["sim"]))
         where.extend([(obs["test"], obs["sample"])] * len(pts["sim"]))
-    return np.array(sim), np.array(meas), np.array(sigma), labels, names, where
+    return np.array(sim), np.array(meas), np.array(sigma), labels, names, where, np.array(dof, float)
 
 
 def _extra_vector(row, measured):
@@ -858,7 +878,8 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
                              observable_of=names,
                              extra=(xlabels, xbase, xcands) if xlabels and len(xbase) else None,
                              categorical={n for n in cands if of_name[n].kind == "categorical"},
-                             bounds={n: strength_bounds(of_name[n], neutral[n]) for n in cands})
+                             bounds={n: strength_bounds(of_name[n], neutral[n]) for n in cands},
+                             sigma_dof=bvecs[0][6])
     for r in result["candidates"]:
         c = of_name[r["candidate"]]
         r.update(key=c.key, param=c.key.split(".", 1)[1] if c.kind == "effect" else c.key,

@@ -54,7 +54,7 @@ def _profile_interval(grid, profile, delta):
     return [float(grid[left]), float(grid[right])], bool(len(grid) > 1 and (left == 0 or right == len(grid) - 1))
 
 
-def fit_pair(a, b, m0, meas, sigma, bounds=None, points=PAIR_GRID_POINTS):
+def fit_pair(a, b, m0, meas, sigma, bounds=None, points=PAIR_GRID_POINTS, sigma_dof=None):
     """Additive fit of two single-candidate results ``a`` and ``b`` of
     :func:`scoria.diagnose.diagnose_arrays` (each with its ``model`` and ``mode``); ``m0`` the
     baseline mean (J). Returns the pair's dict (module doc)."""
@@ -72,7 +72,7 @@ def fit_pair(a, b, m0, meas, sigma, bounds=None, points=PAIR_GRID_POINTS):
     high = hi[0][:, None, :] + hi[1][None, :, :] - m0
     v = var[0][:, None, :] + var[1][None, :, :]
     pred = np.clip(meas, low, high)
-    chi = ((pred - meas) ** 2 / (sigma ** 2 + v)).sum(axis=2)
+    chi = _chi2_terms(pred, v, meas, sigma, sigma_dof).sum(axis=2)
     ties = np.flatnonzero(chi.ravel() <= chi.min() + 1e-9 * max(1.0, chi.min()))
     i, k = np.unravel_index(int(ties[len(ties) // 2]), chi.shape)
     J = meas.size
@@ -92,16 +92,16 @@ def fit_pair(a, b, m0, meas, sigma, bounds=None, points=PAIR_GRID_POINTS):
             "acceptable": bool(p >= P_ACCEPT),
             "best_single_chi2": float(min(a["chi2"], b["chi2"])),
             "prediction": pred[i, k], "prediction_var": v[i, k],
-            "terms": _chi2_terms(pred[i, k], v[i, k], meas, sigma)}
+            "terms": _chi2_terms(pred[i, k], v[i, k], meas, sigma, sigma_dof)}
 
 
-def fit_pairs(results, m0, meas, sigma, bounds=None):
+def fit_pairs(results, m0, meas, sigma, bounds=None, sigma_dof=None):
     """Every pair of the single-candidate ``results``, best (lowest chi2) first; [] when fewer
     than 3 points are measured (two strengths leave no degree of freedom)."""
     if np.asarray(meas).size < 3:
         return []
-    pairs = [fit_pair(a, b, np.asarray(m0, float), np.asarray(meas, float), np.asarray(sigma, float), bounds)
-             for a, b in itertools.combinations(results, 2)]
+    pairs = [fit_pair(a, b, np.asarray(m0, float), np.asarray(meas, float), np.asarray(sigma, float), bounds,
+                      sigma_dof=sigma_dof) for a, b in itertools.combinations(results, 2)]
     return sorted(pairs, key=lambda r: r["chi2"])
 
 

@@ -290,3 +290,37 @@ def test_history_names_a_preparation_change_as_a_model_change(tmp_path):
     lines = [ln for ln in res.stdout.splitlines() if "chi2/dof" in ln]
     assert "preparation" not in lines[0]
     assert "+ preparation fill_then_switch(fill_mu_f=0.15, fill_mu_r=0)" in lines[1]
+
+
+def test_diagnose_judges_the_baseline_as_compare_does_with_estimated_sigmas(tmp_path):
+    """nothing_missing must mean the compare of the baseline passes: both take the baseline's seed
+    scatter (n - 1 dof) and a measured sigma_dof as Student's t. A measured sigma on 1 dof then
+    weighs its residual less, in the baseline's terms and in a candidate's fit."""
+    from scoria.compare import compare
+    from scoria.runs import load_all
+    rng = np.random.default_rng(3)
+
+    def run(name, mu_f, seed):
+        d = 0.7 - mu_f
+        return make_run(tmp_path / "runs", name, seed=seed, params=_params(**{"material.mu_f": mu_f}),
+                        values={"porosity": 0.45 - 0.1 * d + rng.normal(0, 0.002),
+                                "coordination_number": 3.1 + 2.0 * d + rng.normal(0, 0.02)})
+    baseline = [run(f"b{s}", 0.7, s) for s in (1, 2, 3)]
+    plan = [run(f"mu{m:g}-{s}", m, s) for m in (0.4, 0.55) for s in (1, 2)]
+    chi2 = {}
+    for dof in (None, 1):
+        extra = {} if dof is None else {"sigma_dof": dof}
+        meas = _meas(tmp_path, [{**_spec("porosity", 0.43, 0.004), **extra},
+                                {**_spec("coordination_number", 3.5, 0.04), **extra}])
+        out = str(tmp_path / f"d{dof}.json")
+        res = run_scoria("diagnose", meas, "--baseline", *baseline, "--runs", *plan, "--out", out,
+                         "--candidate", "material.mu_f=0.4,0.55")
+        assert res.returncode == 0, res.stderr
+        d = json.load(open(out))
+        from scoria.measurements import load_measurements
+        c = compare(load_measurements(meas), load_all(baseline))
+        assert d["baseline"]["chi2"] == pytest.approx(c["chi2"], rel=1e-9)
+        assert d["baseline"]["p_value"] == pytest.approx(c["p_value"], rel=1e-6)
+        chi2[dof] = (d["baseline"]["chi2"], d["candidates"][0]["chi2"])
+    assert chi2[1][0] < chi2[None][0] / 3      # r ~ 6-10 on t_1: a much weaker baseline misfit
+    assert chi2[1][1] <= chi2[None][1] + 1e-12
