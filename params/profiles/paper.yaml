@@ -19,6 +19,11 @@ numerics:
   # validated by a paper-size run
   unload_release_steps: 5000
   dt_safety: 0.6             # as validated with the device in the study
+  # end the final stage once the skeleton is at rest and every grain below 3 x the criterion's
+  # kinetic energy: paired on 5 quick seeds N_c (cmc) -0.38 % (at most -0.76 %; tolerance 1 %),
+  # porosity within 3e-5, 0.76 +- 0.11 of the steps kept; validated on quick, not on a paper
+  # cube (docs/specimen.md "The final stage's rattlers", results/final_stage_quick/)
+  final_rattler_ke_factor: 3.0
   # the collider's sweeps: at deposit step 33,500 YADE's defaults (targetInterv 100, verletDist
   # 0.5 Rmin) ran the collider every 1.6 steps (45 % of a step); every grain sweeping the same
   # 0.2 Rmin measured 1.77 x the step rate (1.60-1.94, 2 rounds; -1 alone 1.49 x). Contacts are

@@ -20,6 +20,11 @@ numerics:
   # N_c 2.827 against the unscaled reference's 2.865 (-1.35 %); with 2500, 2.872 (+0.2 %)
   unload_release_steps: 2500
   dt_safety: 0.6             # deposit and unloading, as validated with the device in the study
+  # end the final stage once the skeleton is at rest and every grain below 3 x the criterion's
+  # kinetic energy: paired on 5 quick seeds N_c (cmc) -0.38 % (at most -0.76 %; tolerance 1 %),
+  # porosity within 3e-5, 0.76 +- 0.11 of the steps kept (docs/specimen.md
+  # "The final stage's rattlers", results/final_stage_quick/)
+  final_rattler_ke_factor: 3.0
 equilibrium:
   max_steps: 2000000
 run:
