@@ -210,6 +210,12 @@ def stage_steps(folder):
     return {k: int(v["steps"]) for k, v in stages.items() if v.get("steps") is not None}
 
 
+def run_label(folder):
+    """A folder's name in the tables: its own, or parent/own for a snapshot (early_stop_fF)."""
+    parts = os.path.normpath(folder).split(os.sep)
+    return "/".join(parts[-2:]) if parts[-1].startswith(EARLY) and len(parts) > 1 else parts[-1]
+
+
 def model_change_pairs(runs):
     """Device runs without snapshots (a model change, not an early stop) paired with the reference
     run of the same seed: {device folder: {"reference", "paired" (device minus reference),
@@ -353,7 +359,7 @@ def main(argv=None):
             for f, pr in pairs.items():
                 p = pr["paired"]
                 st = ", ".join(f"{k.replace('specimen ', '')} {v:.2f}" for k, v in pr["stage_steps_ratio"].items())
-                print(f"{os.path.basename(f):36s} {p.get('coordination_number', float('nan')):9.4f}"
+                print(f"{run_label(f)[-36:]:36s} {p.get('coordination_number', float('nan')):9.4f}"
                       f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
                       f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
                       f" {p['porosity_profile_max_gap']:7.4f} {p['coordination_profile_max_gap']:7.3f}"
