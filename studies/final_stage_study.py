@@ -228,11 +228,9 @@ def model_change_pairs(runs):
         ref = refs.get(meta_of(f).get("seed"))
         if ref is None:
             continue
-        d = {k: r["end"][k] - runs[ref]["end"][k] for k in SCALARS
-             if r["end"].get(k) is not None and runs[ref]["end"].get(k) is not None}
-        d.update({f"{k}_max_gap": curve_gap(runs[ref]["end"][k], r["end"][k]) for k in PROFILES})
+        d = paired(runs[ref]["end"], r["end"])
         sd, sr = stage_steps(f), stage_steps(ref)
-        out[f] = {"reference": ref, "paired": d, "steps_ratio": r["end"]["steps"] / runs[ref]["end"]["steps"],
+        out[f] = {"reference": ref, "paired": d, "steps_ratio": d["steps_fraction_kept"],
                   "stage_steps_ratio": {k: sd[k] / sr[k] for k in sd if sr.get(k)},
                   "stage_steps": sd, "reference_stage_steps": sr}
     return out
@@ -251,6 +249,16 @@ def print_comparison(cmp_):
         print(f"{q:26s} {c['accelerated_mean']:8.4f} +- {c['accelerated_sd']:<7.2g} {c['reference_mean']:8.4f} +- "
               f"{c['reference_sd']:<7.2g} diff {c['difference']:+8.4f} (2 se {c['two_se']:.3g}: "
               f"{'within' if c['within_scatter'] else 'NOT within'}){tol}")
+
+
+def diff_cells(p):
+    """The differences of a :func:`paired` dict as the tables' columns (N_c, porosity, rattlers,
+    floor load, profile and Gamma gaps)."""
+    return (f"{p.get('coordination_number', float('nan')):9.4f}"
+            f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
+            f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
+            f" {p['porosity_profile_max_gap']:7.4f} {p['coordination_profile_max_gap']:7.3f}"
+            f" {p['gamma_alpha_max_gap']:7.3f}")
 
 
 def print_groups(title, groups):
@@ -328,11 +336,7 @@ def main(argv=None):
         for f, snap in r["snapshots"].items():
             p = snap["paired"]
             name = f"{os.path.basename(folder)} ({r['role']}), F {f}"
-            print(f"{name:36s} {p.get('coordination_number', float('nan')):9.4f}"
-                  f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
-                  f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
-                  f" {p['porosity_profile_max_gap']:7.4f} {p['coordination_profile_max_gap']:7.3f}"
-                  f" {p['gamma_alpha_max_gap']:7.3f} {p['steps_fraction_kept']:10.2f}")
+            print(f"{name:36s} {diff_cells(p)} {p['steps_fraction_kept']:10.2f}")
     ref = [r["end"] for r in runs.values() if r["role"] == "reference"]
     factors = sorted({f for r in runs.values() if r["role"] == "device" for f in r["snapshots"]}, key=float)
     summary["accelerated_vs_reference"] = {}
@@ -359,11 +363,7 @@ def main(argv=None):
             for f, pr in pairs.items():
                 p = pr["paired"]
                 st = ", ".join(f"{k.replace('specimen ', '')} {v:.2f}" for k, v in pr["stage_steps_ratio"].items())
-                print(f"{run_label(f)[-36:]:36s} {p.get('coordination_number', float('nan')):9.4f}"
-                      f" {p.get('coordination_number_all', float('nan')):9.4f} {p.get('porosity', float('nan')):8.4f}"
-                      f" {p.get('rattler_fraction', float('nan')):8.4f} {p.get('floor_load_fraction', float('nan')):8.4f}"
-                      f" {p['porosity_profile_max_gap']:7.4f} {p['coordination_profile_max_gap']:7.3f}"
-                      f" {p['gamma_alpha_max_gap']:7.3f} {pr['steps_ratio']:6.2f}  {st}")
+                print(f"{run_label(f)[-36:]:36s} {diff_cells(p)} {pr['steps_ratio']:6.2f}  {st}")
             summary["model_change"]["paired"] = paired_group([pr["paired"] for pr in pairs.values()], {
                 q: stats([r[q] for r in ref if r.get(q) is not None])[0] for q in TOLERANCE})
             print_groups("model change, paired by seed", {"device minus reference": summary["model_change"]["paired"]})

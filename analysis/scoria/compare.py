@@ -29,7 +29,7 @@ import os
 import numpy as np
 from scipy import stats
 
-from .measurements import MIN_SD_RUNS, sd_ratio_range
+from .measurements import MIN_SD_RUNS, satterthwaite_dof, sd_ratio_range
 from .observables import CURVES, key_label, observable_key, simulated_statistic
 from .runs import group_by_test
 
@@ -56,12 +56,8 @@ def t_calibrated(r, var_meas, dof_meas, var_sim, dof_sim):
     >>> [round(float(v), 3) for v in t_calibrated(2.0, 1.0, float("inf"), 1.0, float("inf"))]
     [2.0, inf]
     """
-    r, vm, vs = (np.asarray(v, float) for v in (r, var_meas, var_sim))
-    dm, ds = np.asarray(dof_meas, float), np.asarray(dof_sim, float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        den = np.where(np.isinf(dm), 0.0, vm ** 2 / dm) + np.where(np.isinf(ds), 0.0, vs ** 2 / ds)
-        nu = np.where(den > 0, (vm + vs) ** 2 / np.where(den > 0, den, 1.0), np.inf)
-    r, nu = np.broadcast_arrays(r, nu)
+    nu = satterthwaite_dof(var_meas, dof_meas, var_sim, dof_sim)
+    r, nu = np.broadcast_arrays(np.asarray(r, float), nu)
     z = r.astype(float).copy()
     finite = np.isfinite(nu)
     if finite.any():

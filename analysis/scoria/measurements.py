@@ -303,6 +303,21 @@ def _noise_sigma(noise, key, x, value):
 MIN_SD_RUNS = 4
 
 
+def satterthwaite_dof(var_a, dof_a, var_b, dof_b):
+    """Welch-Satterthwaite dof of the variance sum var_a + var_b, each estimated on its dof
+    (``inf``: exact); ``inf`` where neither part is estimated or the estimated ones are 0.
+    Arrays broadcast.
+
+    >>> float(satterthwaite_dof(1.0, 3, 1.0, float("inf")))     # an exact part adds dof: 3 x 2^2
+    12.0
+    """
+    va, vb = np.asarray(var_a, float), np.asarray(var_b, float)
+    da, db = np.asarray(dof_a, float), np.asarray(dof_b, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        den = np.where(np.isinf(da), 0.0, va ** 2 / da) + np.where(np.isinf(db), 0.0, vb ** 2 / db)
+        return np.where(den > 0, (va + vb) ** 2 / np.where(den > 0, den, 1.0), np.inf)
+
+
 def sd_ratio_range(n_runs, level=0.90):
     """Central ``level`` range of (sample sd / true sd) for ``n_runs`` normal draws: the sample
     variance times (n - 1) over the true one is chi^2 with n - 1 dof.
@@ -370,8 +385,7 @@ def from_runs(run_dirs, noise=None, seed=0, names=None, sigma_floor=1e-9, skippe
                 value = value + rng.normal(0.0, 1.0, np.shape(value)) * extra
                 total = np.sqrt(sigma ** 2 + extra ** 2)
                 if dof is not None:
-                    with np.errstate(divide="ignore"):
-                        dof = np.where(sigma > 0, total ** 4 / np.maximum(sigma, 1e-300) ** 4 * dof, np.inf)
+                    dof = satterthwaite_dof(sigma ** 2, dof, extra ** 2, np.inf)
                 sigma = total
             if np.any(sigma <= sigma_floor) and not names:
                 if skipped is not None:
