@@ -150,6 +150,9 @@ class ResponseModel:
         ss = np.array([((y[s == v] - means[k]) ** 2).sum(axis=0) for k, v in enumerate(levels)])
         dof = int((counts - 1).sum())
         self.scatter_dof = dof
+        # the dof of the prediction variances (all scale with the pooled scatter; a level's own
+        # is moderated toward it): inf when no level repeats and the given scatter stands in
+        self.var_dof = float(dof) if dof > 0 else np.inf
         if dof > 0:
             pooled = np.sqrt(ss.sum(axis=0) / dof)
             self.scatter = np.maximum(pooled, np.asarray(scatter, float))
@@ -302,20 +305,28 @@ def p_value(chi2, dof):
     return float(stats.chi2.sf(chi2, dof)) if dof > 0 else 1.0
 
 
-def _chi2_terms(pred, var, meas, sigma, sigma_dof=None):
-    """(pred - meas)^2 / (sigma^2 + var) per point; with ``sigma_dof`` (the measured sigmas'
-    dof, inf = exact) the t-calibrated square of :func:`scoria.compare.t_calibrated`, the
-    prediction's variance taken as exact (it pools the seed scatter of every plan group)."""
-    if sigma_dof is None or np.all(np.isinf(sigma_dof)):
+def _chi2_terms(pred, var, meas, sigma, sigma_dof=None, var_dof=np.inf):
+    """(pred - meas)^2 / (sigma^2 + var) per point, as the square of the t-calibrated deviate of
+    :func:`scoria.compare.t_calibrated`: ``sigma_dof`` the measured sigmas' dof (None or inf:
+    exact), ``var_dof`` the prediction variance's (a response model's pooled seed scatter,
+    ``ResponseModel.var_dof``; inf: exact), as compare treats the baseline's seed scatter.
+
+    >>> float(_chi2_terms(3.0, 1.0, 0.0, 0.0))          # both exact: the plain chi^2 term
+    9.0
+    >>> round(float(_chi2_terms(3.0, 1.0, 0.0, 0.0, var_dof=3)), 2)   # t_3: P(T > 3) = 0.029
+    3.6
+    """
+    exact = (sigma_dof is None or np.all(np.isinf(sigma_dof))) and np.all(np.isinf(var_dof))
+    if exact:
         return (pred - meas) ** 2 / (sigma ** 2 + var)
     from .compare import t_calibrated
     r = (pred - meas) / np.sqrt(sigma ** 2 + var)
-    return t_calibrated(r, sigma ** 2, sigma_dof, var, np.inf)[0] ** 2
+    return t_calibrated(r, sigma ** 2, np.inf if sigma_dof is None else sigma_dof, var, var_dof)[0] ** 2
 
 
-def _band_terms(lo, hi, var, meas, sigma, sigma_dof=None):
+def _band_terms(lo, hi, var, meas, sigma, sigma_dof=None, var_dof=np.inf):
     """chi^2 terms of measurements against a band of predictions: zero inside it."""
-    return _chi2_terms(np.clip(meas, lo, hi), var, meas, sigma, sigma_dof)
+    return _chi2_terms(np.clip(meas, lo, hi), var, meas, sigma, sigma_dof, var_dof)
 
 
 def search_grid(model, mode, bounds, points):
@@ -349,7 +360,8 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None, sigma_dof=No
     physical range the search never leaves (an effect's range; >= 0 for a key whose values are).
     ``sigma_dof``: the measured sigmas' dof (None: exact), see :func:`_chi2_terms`."""
     grid = search_grid(model, mode, bounds, GRID_POINTS)
-    chi = np.array([_band_terms(*model.band(s), meas, sigma, sigma_dof).sum() for s in grid])
+    vd = model.var_dof
+    chi = np.array([_band_terms(*model.band(s), meas, sigma, sigma_dof, vd).sum() for s in grid])
     # a band can make chi2 flat over a stretch: the best strength is the middle of the minima
     ties = np.flatnonzero(chi <= chi.min() + 1e-9 * max(1.0, chi.min()))
     k = int(ties[len(ties) // 2])
@@ -368,7 +380,7 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None, sigma_dof=No
         # observables alone, or the bands kept, the truth stayed outside the 95 % interval in 90
         # of 90 trials). Joined, so the interval never rests on a shape 3 levels cannot test.
         every = np.ones(len(meas), bool)
-        free = np.array([_band_terms(*model.band(s, every, banded=False), meas, sigma, sigma_dof).sum()
+        free = np.array([_band_terms(*model.band(s, every, banded=False), meas, sigma, sigma_dof, vd).sum()
                          for s in grid])
         inside, inside95 = inside | (free <= free.min() + 1.0), inside95 | (free <= free.min() + 4.0)
         left, right = int(np.argmax(inside)), int(len(grid) - 1 - np.argmax(inside[::-1]))
@@ -389,7 +401,7 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None, sigma_dof=No
             "disjoint": disjoint, "shape_untested": untested,
             "strength_sigma": float(abs(grid[right] - grid[left]) / 2),
             "at_edge": bool(len(grid) > 1 and (left == 0 or right == len(grid) - 1)),
-            "chi2": float(chi[k]), "terms": _chi2_terms(pred, var, meas, sigma, sigma_dof), "prediction": pred,
+            "chi2": float(chi[k]), "terms": _chi2_terms(pred, var, meas, sigma, sigma_dof, vd), "prediction": pred,
             "prediction_var": var}
 
 

@@ -59,6 +59,7 @@ def fit_pair(a, b, m0, meas, sigma, bounds=None, points=PAIR_GRID_POINTS, sigma_
     :func:`scoria.diagnose.diagnose_arrays` (each with its ``model`` and ``mode``); ``m0`` the
     baseline mean (J). Returns the pair's dict (module doc)."""
     from .diagnose import P_ACCEPT, _chi2_terms, p_value, search_grid
+    from .measurements import satterthwaite_dof
     bounds = bounds or {}
     grids, lo, hi, var = [], [], [], []
     for r in (a, b):
@@ -72,7 +73,9 @@ def fit_pair(a, b, m0, meas, sigma, bounds=None, points=PAIR_GRID_POINTS, sigma_
     high = hi[0][:, None, :] + hi[1][None, :, :] - m0
     v = var[0][:, None, :] + var[1][None, :, :]
     pred = np.clip(meas, low, high)
-    chi = _chi2_terms(pred, v, meas, sigma, sigma_dof).sum(axis=2)
+    # the pair's prediction variance sums the two models' (each on its pooled scatter's dof)
+    vdof = satterthwaite_dof(var[0][:, None, :], a["model"].var_dof, var[1][None, :, :], b["model"].var_dof)
+    chi = _chi2_terms(pred, v, meas, sigma, sigma_dof, vdof).sum(axis=2)
     ties = np.flatnonzero(chi.ravel() <= chi.min() + 1e-9 * max(1.0, chi.min()))
     i, k = np.unravel_index(int(ties[len(ties) // 2]), chi.shape)
     J = meas.size
@@ -92,7 +95,7 @@ def fit_pair(a, b, m0, meas, sigma, bounds=None, points=PAIR_GRID_POINTS, sigma_
             "acceptable": bool(p >= P_ACCEPT),
             "best_single_chi2": float(min(a["chi2"], b["chi2"])),
             "prediction": pred[i, k], "prediction_var": v[i, k],
-            "terms": _chi2_terms(pred[i, k], v[i, k], meas, sigma, sigma_dof)}
+            "terms": _chi2_terms(pred[i, k], v[i, k], meas, sigma, sigma_dof, vdof[i, k])}
 
 
 def fit_pairs(results, m0, meas, sigma, bounds=None, sigma_dof=None):

@@ -424,3 +424,23 @@ def test_straight_responses_are_rarely_called_curved():
                               neutral={c: 0.0 for c in fp})
         curved += res["candidates"][0]["shape_untested"]
     assert curved <= 4, curved
+
+
+def test_candidate_terms_count_the_dof_of_their_prediction_variance():
+    """A candidate's prediction variance scales with the plan's pooled seed scatter, estimated on
+    (runs - levels) dof: its terms are compare's t-calibrated ones on that dof (as the baseline's
+    are on n - 1), never the plain chi^2 terms that take the scatter as exact."""
+    from scoria.compare import t_calibrated
+    rng = np.random.default_rng(21)
+    fp, _ = _library(rng)
+    base, runs = _plan_runs(fp, rng, seeds=2)
+    meas = _data(fp["cohesion"], 1.5, rng)
+    res = diagnose_arrays(meas, SIGMA, LABELS, base, runs, neutral={})
+    for c in res["candidates"]:
+        m = c["model"]
+        assert m.var_dof == m.scatter_dof == 3      # (2 - 1) at the baseline + 2 levels x (2 - 1)
+        pred, var = np.asarray(c["prediction"]), np.asarray(c["prediction_var"])
+        r = (pred - meas) / np.sqrt(SIGMA ** 2 + var)
+        z, _ = t_calibrated(r, SIGMA ** 2, np.inf, var, m.var_dof)
+        assert np.allclose(c["terms"], z ** 2)
+        assert c["chi2"] < ((pred - meas) ** 2 / (SIGMA ** 2 + var)).sum()   # t: softer than exact

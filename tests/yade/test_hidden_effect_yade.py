@@ -20,14 +20,16 @@ no confident match).
 
 Robust to other trajectories (issue 19): another CPU follows another trajectory, which another
 seed set stands in for. ``python3 studies/model_error_loop_study.py --profile smoke --out
-runs/studies/loop_tcal --seed-offsets 0,100,200`` (every seed + 0, 100, 200; 2026-12-24, code
-165fef8, compare's residuals taken as Student's t) gave, for the quantities asserted below:
-baseline chi2/dof 8.06 / 6.27 / 21.9, p 2e-5 / 3e-4 / 4e-14 (bound: fails and > 3; with the
-plug-in sigmas of before 23.6 / 21.6 / 35.8: the data's sigma is the sd of 2 runs plus noise, and
-its few dof now count); hidden data: verdict match, rolling resistance first, mu_r 0.31 / 0.34 /
-0.48 with 95 % intervals [0.00, 1.0] / [0.18, 1.0] / [0.25, 1.0] (all hold the truth 0.5); after
-adding the fitted effect chi2/dof 0.12 / 0.28 / 0.53 (bound < 2); null control nothing_missing x
-3; outside control nothing_missing / not_in_library / not_in_library (bound: not a match).
+runs/studies/loop_vdof --seed-offsets 0,100,200`` (every seed + 0, 100, 200; 2026-12-24, the
+candidates' terms t-calibrated on their response model's dof too) gave, for the quantities
+asserted below: baseline chi2/dof 8.06 / 6.27 / 21.9, p 2e-5 / 3e-4 / 4e-14 (bound: fails and
+> 3; with the plug-in sigmas of before 165fef8 23.6 / 21.6 / 35.8: the data's sigma is the sd of
+2 runs plus noise, and its few dof now count); hidden data: verdict match, rolling resistance
+first, mu_r 0.31 / 0.34 / 0.48 with 95 % intervals [0.00, 1.0] / [0.12, 1.0] / [0.24, 1.0] (all
+hold the truth 0.5); after adding the fitted effect chi2/dof 0.12 / 0.28 / 0.19 (bound < 2); null
+control nothing_missing x 3; outside control nothing_missing / nothing_missing / not_in_library
+(bound: not a match; with diagnose's baseline terms equal to compare's, 31b366d, the second seed
+set's cohesion data pass the baseline at p 0.010).
 
 Cost: 18 smoke simulations (4 baseline + 2 hidden data + 2 + 2 controls + 4 plan + 4 rerun), 8 of
 them for the diagnosis, run two at a time by studies/model_error_loop_study.py:

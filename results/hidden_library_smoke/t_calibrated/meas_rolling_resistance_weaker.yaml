@@ -3,7 +3,7 @@ format_version: 1
 description: synthetic measurements from 8 run(s)
 observables:
 - {name: angle_of_repose_deg, test: repose, sample: sample1, value: 33.16271042240756, sigma: 2.6929891511055266,
-  units: deg, sigma_dof: 4.036409839539795, kind: synthetic, source: 'scoria measurements from-runs: data-rolling_resistance_weaker-repose-s11,
+  units: deg, sigma_dof: 4.036409839539794, kind: synthetic, source: 'scoria measurements from-runs: data-rolling_resistance_weaker-repose-s11,
     data-rolling_resistance_weaker-repose-s12, data-rolling_resistance_weaker-repose-s13, data-rolling_resistance_weaker-repose-s14;
     sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
 - {name: heap_height, test: repose, sample: sample1, value: 0.056822579209618064, sigma: 0.008070694231671916,
@@ -23,14 +23,14 @@ observables:
     data-rolling_resistance_weaker-specimen-s12, data-rolling_resistance_weaker-specimen-s13, data-rolling_resistance_weaker-specimen-s14;
     sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
 - {name: rattler_fraction_all, test: specimen, sample: sample1, value: 0.22706249038279794, sigma: 0.05129688157468857,
-  units: '1', sigma_dof: 8.03995028967569, kind: synthetic, source: 'scoria measurements from-runs: data-rolling_resistance_weaker-specimen-s11,
+  units: '1', sigma_dof: 8.039950289675689, kind: synthetic, source: 'scoria measurements from-runs: data-rolling_resistance_weaker-specimen-s11,
     data-rolling_resistance_weaker-specimen-s12, data-rolling_resistance_weaker-specimen-s13, data-rolling_resistance_weaker-specimen-s14;
     sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
 - {name: porosity_lower_half, test: specimen, sample: sample1, value: 0.5158695067455003, sigma: 0.014253132511622255,
-  units: '1', sigma_dof: 18.345456485714074, kind: synthetic, source: 'scoria measurements from-runs:
+  units: '1', sigma_dof: 18.345456485714077, kind: synthetic, source: 'scoria measurements from-runs:
     data-rolling_resistance_weaker-specimen-s11, data-rolling_resistance_weaker-specimen-s12, data-rolling_resistance_weaker-specimen-s13,
     data-rolling_resistance_weaker-specimen-s14; sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
 - {name: floor_load_fraction, test: specimen, sample: sample1, value: 1.019503111867638, sigma: 0.07656334409565205,
-  units: '1', sigma_dof: 3.180758924065576, kind: synthetic, source: 'scoria measurements from-runs: data-rolling_resistance_weaker-specimen-s11,
-    data-rolling_resistance_weaker-specimen-s12, data-rolling_resistance_weaker-specimen-s13, data-rolling_resistance_weaker-specimen-s14;
-    sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
+  units: '1', sigma_dof: 3.1807589240655756, kind: synthetic, source: 'scoria measurements from-runs:
+    data-rolling_resistance_weaker-specimen-s11, data-rolling_resistance_weaker-specimen-s12, data-rolling_resistance_weaker-specimen-s13,
+    data-rolling_resistance_weaker-specimen-s14; sigma: seed sd of 4 runs; noise file seed 5; 2026-12-24'}
