@@ -210,6 +210,31 @@ def stage_steps(folder):
     return {k: int(v["steps"]) for k, v in stages.items() if v.get("steps") is not None}
 
 
+def archive_name(folder):
+    """The folder name a run is archived under: run_label with "/" as "_" (a snapshot is
+    parent_early_stop_fF, so the snapshots of several runs do not land in one folder)."""
+    return run_label(folder).replace("/", "_")
+
+
+def archive_plan(folders, forks, root):
+    """[(folder, destination)] of --archive: each run of ``folders`` under ``root``/archive_name,
+    its exported snapshots inside it, each fork beside it. ValueError (one line) when two folders
+    would share a destination: checked before any analysis or copy."""
+    plan = []
+    for folder in folders:
+        dest = os.path.join(root, archive_name(folder))
+        plan.append((folder, dest))
+        plan += [(snap, os.path.join(dest, os.path.basename(snap)))
+                 for snap in sorted(glob.glob(os.path.join(folder, EARLY + "*"))) if exported(snap)]
+    plan += [(folder, os.path.join(root, archive_name(folder))) for folder in forks]
+    seen = {}
+    for folder, dest in plan:
+        if dest in seen:
+            raise ValueError(f"--archive: {seen[dest]} and {folder} would both be archived as {dest}")
+        seen[dest] = folder
+    return plan
+
+
 def run_label(folder):
     """A folder's name in the tables: its own, or parent/own for a snapshot (early_stop_fF)."""
     parts = os.path.normpath(folder).split(os.sep)
@@ -294,6 +319,12 @@ def main(argv=None):
     if os.path.exists(a.out) and not os.path.isdir(a.out):
         print(f"error: --out {a.out}: exists and is no folder", file=sys.stderr)
         return 2
+    if a.archive:
+        try:
+            archive_plan(a.device + a.reference, a.forks, a.archive)
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
     runs, pending = {}, []
     for role, folders in (("device", a.device), ("reference", a.reference)):
         for folder in folders:
@@ -399,13 +430,8 @@ def main(argv=None):
         print_groups("forks, per lever (fork minus its source's plain end; 'none' = null forks, the noise floor)",
                      summary["paired_by_lever"])
     if a.archive:
-        for folder, r in runs.items():
-            dest = os.path.join(a.archive, os.path.basename(os.path.normpath(folder)))
+        for folder, dest in archive_plan(list(runs), list(forks), a.archive):
             archive(folder, dest)
-            for snap in r["snapshots"].values():
-                archive(snap["folder"], os.path.join(dest, os.path.basename(os.path.normpath(snap["folder"]))))
-        for folder in forks:
-            archive(folder, os.path.join(a.archive, os.path.basename(os.path.normpath(folder))))
         print(f"archived {len(runs) + len(forks)} runs (meta.yaml, analysis.json) in {a.archive}")
     os.makedirs(a.out, exist_ok=True)
     tmp = os.path.join(a.out, "summary.json.part")

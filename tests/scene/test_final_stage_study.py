@@ -55,3 +55,35 @@ def test_model_change_is_paired_by_seed_and_judged_on_the_stated_tolerance(tmp_p
     assert mc["paired"]["porosity"]["within_tolerance"] is True                 # 0.001 <= 0.002
     assert "model change (device runs' plain ends; 3 seeds)" in res.stdout
     shutil.rmtree(tmp_path / "out")
+
+
+def _snapshot_run(src, dst):
+    """An archived run with one exported-looking F = 3 snapshot inside (meta.yaml, spheres.txt)."""
+    _copy(src, dst)
+    snap = os.path.join(dst, "early_stop_f3")
+    _copy(src, snap)
+    open(os.path.join(snap, "spheres.txt"), "w").close()
+    return dst
+
+
+@pytest.mark.skipif(not os.path.isdir(os.path.join(ARCHIVE, "sample1_seed1")), reason="no archived runs")
+def test_archive_names_snapshots_by_their_parent_and_refuses_a_shared_destination(tmp_path):
+    sys.path.insert(0, os.path.join(ROOT, "studies"))
+    import final_stage_study as fs
+    runs = [_snapshot_run(os.path.join(ARCHIVE, f"sample1_seed{s}"), str(tmp_path / "refs" / f"seed{s}"))
+            for s in (1, 2)]
+    plan = dict((os.path.relpath(d, tmp_path), f) for f, d in fs.archive_plan(runs, [], str(tmp_path / "arch")))
+    assert set(plan) == {"arch/seed1", "arch/seed1/early_stop_f3", "arch/seed2", "arch/seed2/early_stop_f3"}
+    # a snapshot given as a run: parent_early_stop_f3, not early_stop_f3 for every parent
+    snaps = [os.path.join(r, "early_stop_f3") for r in runs]
+    assert [os.path.basename(d) for _, d in fs.archive_plan(snaps, [], "A")] == \
+        ["seed1_early_stop_f3", "seed2_early_stop_f3"]
+    other = _copy(os.path.join(ARCHIVE, "sample1_seed1"), str(tmp_path / "other" / "seed1"))
+    with pytest.raises(ValueError, match="would both be archived"):
+        fs.archive_plan([runs[0], other], [], "A")
+    arch = tmp_path / "arch2"
+    res = subprocess.run([sys.executable, os.path.join(ROOT, "studies", "final_stage_study.py"),
+                          "--device", runs[0], "--reference", other, "--out", str(tmp_path / "out"),
+                          "--archive", str(arch)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2 and res.stderr.count("\n") == 1 and "would both be archived" in res.stderr
+    assert not arch.exists() and not (tmp_path / "out").exists()     # refused before any work
