@@ -433,13 +433,18 @@ def main(argv=None):
         for folder, dest in archive_plan(list(runs), list(forks), a.archive):
             archive(folder, dest)
         print(f"archived {len(runs) + len(forks)} runs (meta.yaml, analysis.json) in {a.archive}")
-    os.makedirs(a.out, exist_ok=True)
-    tmp = os.path.join(a.out, "summary.json.part")
+    write_summary(a.out, summary)
+    return 0
+
+
+def write_summary(out, summary):
+    """OUT/summary.json, whole or not at all (written beside it, then renamed), and say so."""
+    os.makedirs(out, exist_ok=True)
+    tmp = os.path.join(out, "summary.json.part")
     with open(tmp, "w") as fh:
         json.dump(summary, fh, indent=1)
-    os.replace(tmp, os.path.join(a.out, "summary.json"))
-    print(f"written {os.path.join(a.out, 'summary.json')}")
-    return 0
+    os.replace(tmp, os.path.join(out, "summary.json"))
+    print(f"written {os.path.join(out, 'summary.json')}")
 
 
 if __name__ == "__main__":
