@@ -14,6 +14,7 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
+sys.path.insert(0, os.path.join(ROOT, "studies"))          # the studies import each other by name
 
 import scoria  # noqa: E402
 
@@ -27,6 +28,8 @@ def _modules():
     names += ["scene." + m.name for m in pkgutil.iter_modules([os.path.join(ROOT, "yade_scripts", "scene")])]
     names += ["effects." + m.name for m in pkgutil.iter_modules([os.path.join(ROOT, "yade_scripts", "effects")])]
     names += ["effects"]
+    # the studies (plain scripts, not a package; all run without yade: they call launch.py and the CLI)
+    names += [m.name for m in pkgutil.iter_modules([os.path.join(ROOT, "studies")])]
     return sorted(n for n in names if n not in NEEDS_YADE and not n.endswith("__main__"))
 
 
