@@ -18,20 +18,21 @@ none, one made the same way into OUT/analyses/<run>/dem.
 Prints, per tolerance, each N_c definition's mean +- sd over the runs and the tolerance at which
 each run's N_c reaches ``--target`` (linear interpolation between the two tolerances around it,
 mean +- sd over the runs); writes OUT/summary.json. Exit 2 (one line) on a folder that is no
-export with its DEM contacts (spheres.txt, meta.yaml, contacts.csv), a bad tolerance list or an --out that is a file, before any analysis. The run folders
+export with its DEM contacts (spheres.txt, meta.yaml, contacts.csv), two runs with one name
+(a snapshot is named parent_early_stop_fF), a bad tolerance list or an --out that is a file, before any analysis. The run folders
 are only read. Runs under any Python 3 and calls the scoria CLI (model_error_loop_study.scoria).
 """
 import argparse
 import json
 import os
 import shutil
-import statistics
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from final_stage_study import write_summary  # noqa: E402
+from density_scaling_study import stats  # noqa: E402
+from final_stage_study import archive_name, write_summary  # noqa: E402
 from model_error_loop_study import scoria  # noqa: E402
 
 #: N_c definitions compared (analysis.json keys; "all." = the coordination_all block)
@@ -67,10 +68,12 @@ def crossing(ts, ys, target):
 
 
 def mean_sd(xs):
+    """(mean, sd, n) of the values that are not None (sd None for a single one)."""
     xs = [x for x in xs if x is not None]
     if not xs:
         return None, None, 0
-    return statistics.fmean(xs), (statistics.stdev(xs) if len(xs) > 1 else None), len(xs)
+    m, sd = stats(xs)
+    return m, (sd if len(xs) > 1 else None), len(xs)
 
 
 def fmt(m, s):
@@ -102,9 +105,12 @@ def main(argv=None):
     if os.path.exists(a.out) and not os.path.isdir(a.out):
         print(f"error: --out {a.out}: exists and is no folder", file=sys.stderr)
         return 2
-    names = [os.path.basename(os.path.normpath(r)) for r in a.runs]
-    if len(set(names)) < len(names):         # two seeds' snapshots are both early_stop_f3
-        names = ["_".join(os.path.normpath(r).split(os.sep)[-2:]) for r in a.runs]
+    names = [archive_name(r) for r in a.runs]      # a snapshot is parent_early_stop_fF
+    for k, name in enumerate(names):
+        if name in names[:k]:
+            print(f"error: {a.runs[names.index(name)]} and {a.runs[k]} would share OUT/packings/{name}",
+                  file=sys.stderr)
+            return 2
     rows = {}
     for run, name in zip(a.runs, names):
         ref_path = os.path.join(run, "analysis", "analysis.json")

@@ -319,9 +319,10 @@ def main(argv=None):
     if os.path.exists(a.out) and not os.path.isdir(a.out):
         print(f"error: --out {a.out}: exists and is no folder", file=sys.stderr)
         return 2
+    plan = []
     if a.archive:
         try:
-            archive_plan(a.device + a.reference, a.forks, a.archive)
+            plan = archive_plan(a.device + a.reference, a.forks, a.archive)
         except ValueError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
@@ -430,8 +431,10 @@ def main(argv=None):
         print_groups("forks, per lever (fork minus its source's plain end; 'none' = null forks, the noise floor)",
                      summary["paired_by_lever"])
     if a.archive:
-        for folder, dest in archive_plan(list(runs), list(forks), a.archive):
-            archive(folder, dest)
+        analysed = set(runs) | set(forks) | {snap["folder"] for r in runs.values() for snap in r["snapshots"].values()}
+        for folder, dest in plan:
+            if folder in analysed:          # the plan checked before any work, less what is pending
+                archive(folder, dest)
         print(f"archived {len(runs) + len(forks)} runs (meta.yaml, analysis.json) in {a.archive}")
     write_summary(a.out, summary)
     return 0

@@ -150,9 +150,6 @@ class ResponseModel:
         ss = np.array([((y[s == v] - means[k]) ** 2).sum(axis=0) for k, v in enumerate(levels)])
         dof = int((counts - 1).sum())
         self.scatter_dof = dof
-        # the dof of the prediction variances (all scale with the pooled scatter; a level's own
-        # is moderated toward it): inf when no level repeats and the given scatter stands in
-        self.var_dof = float(dof) if dof > 0 else np.inf
         if dof > 0:
             pooled = np.sqrt(ss.sum(axis=0) / dof)
             self.scatter = np.maximum(pooled, np.asarray(scatter, float))
@@ -215,6 +212,13 @@ class ResponseModel:
             self.curvature_p = float(stats.f.sf(t2.sum() / len(t2), len(t2), dof) if dof > 0
                                      else stats.chi2.sf(t2.sum(), len(t2)))
             self.untested = self.curvature_p < P_CURVED
+
+    @property
+    def var_dof(self):
+        """The dof of the prediction variances: they all scale with the pooled scatter (a level's
+        own is moderated toward it), so its scatter_dof; inf when no level repeats and the given
+        scatter stands in."""
+        return float(self.scatter_dof) if self.scatter_dof > 0 else np.inf
 
     def shapes(self):
         """Per observable: "quadratic", "linear" (two strengths), "monotone band", "between
