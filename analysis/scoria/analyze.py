@@ -151,6 +151,36 @@ def representative_size(rows, tol=REPRESENTATIVE_TOLERANCE):
     return best
 
 
+def contact_measures(packing, cmc, seed=0, gamma_bins=18):
+    """Every measure of ``packing`` that depends on its contacts (``packing.contacts``, the
+    sphere-sphere ones, and ``packing.wall_contacts``), as the analysis JSON holds them.
+
+    Coordination over the spheres centred in the cmc (the headline ``coordination_number`` and
+    its variants, ``rattler_fraction``), over all spheres (``coordination_all``,
+    ``rattler_fraction_all``), its depth profile, and the orientation of the contacts whose
+    contact point lies in the cmc (``gamma_alpha``, ``fabric_anisotropy``). Used by
+    :func:`analyze` and by :mod:`scoria.readings` (the same packing read with another contact
+    definition), so the two cannot drift apart.
+    """
+    res = {}
+    inside = cmc.contains(packing.centres)
+    co = ct.coordination(packing.n_spheres, packing.contacts, packing.wall_contacts, selected=inside)
+    rename = {"distribution": "coordination_distribution", "n_selected": "coordination_n_spheres"}
+    res.update({rename.get(k, k): v for k, v in co.items()})
+    res["coordination_all"] = {k: v for k, v in ct.coordination(
+        packing.n_spheres, packing.contacts, packing.wall_contacts).items() if k != "distribution"}
+    res["rattler_fraction_all"] = res["coordination_all"].get("rattler_fraction")
+    res["coordination_profile"] = depth.coordination_profile(packing)
+    cin = cmc.contains(packing.contacts.point)
+    normals = packing.contacts.normal[cin]
+    res["n_contacts_in_cmc"] = int(cin.sum())
+    res["gamma_alpha"] = ct.gamma_alpha(normals, n_bins=gamma_bins)
+    res["gamma_alpha_beta"] = ct.gamma_alpha_beta(normals)
+    res["beta_independence"] = ct.beta_independence(normals)
+    res.update(ct.fabric_anisotropy(normals, seed=seed))
+    return res
+
+
 def analyze(packing, cmc, n_points=10_000_000, seed=0, progress=True, sensitivity=True,
             sensitivity_points=1_000_000, psd=True, psd_points=100_000, out_dir=None,
             gamma_bins=18):
@@ -188,27 +218,11 @@ def analyze(packing, cmc, n_points=10_000_000, seed=0, progress=True, sensitivit
     if emp["sigma_n"] is None:
         res["sigma_n_empirical_note"] = (f"only {emp['n_cubes']} non-overlapping cube(s) of the cmc "
                                          "edge fit in the specimen; see cmc_sensitivity for smaller a")
-    # coordination: headline over the spheres centred in the cmc
-    co = ct.coordination(packing.n_spheres, packing.contacts, packing.wall_contacts, selected=inside)
-    rename = {"distribution": "coordination_distribution", "n_selected": "coordination_n_spheres"}
-    res.update({rename.get(k, k): v for k, v in co.items()})
-    res["coordination_all"] = {k: v for k, v in ct.coordination(
-        packing.n_spheres, packing.contacts, packing.wall_contacts).items() if k != "distribution"}
-    res["rattler_fraction_all"] = res["coordination_all"].get("rattler_fraction")
+    res.update(contact_measures(packing, cmc, seed=seed, gamma_bins=gamma_bins))
     # depth: profiles over the whole cross-section, the lower half, the floor's share of the weight
     res["porosity_profile"] = depth.porosity_profile(packing)
-    res["coordination_profile"] = depth.coordination_profile(packing)
     res["porosity_lower_half"] = depth.lower_half_porosity(packing)
     res["floor_load_fraction"] = depth.floor_load_fraction(packing)
-    # contact orientation: contacts whose contact point is in the cmc
-    cin = cmc.contains(packing.contacts.point)
-    normals = packing.contacts.normal[cin]
-    res["n_contacts_in_cmc"] = int(cin.sum())
-    res["gamma_alpha"] = ct.gamma_alpha(normals, n_bins=gamma_bins)
-    res["gamma_alpha_beta"] = ct.gamma_alpha_beta(normals)
-    res["beta_independence"] = ct.beta_independence(normals)
-    fab = ct.fabric_anisotropy(normals, seed=seed)
-    res.update(fab)
     # homogeneity: cmc's horizontal window over the specimen height
     window = Box([cmc.lo[0], cmc.lo[1], packing.domain.lo[2]], [cmc.hi[0], cmc.hi[1], packing.domain.hi[2]])
     res["homogeneity"] = grains_per_area(c, r, window, n_planes=400, dmin=packing.dmin, seed=seed)

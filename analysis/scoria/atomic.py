@@ -50,6 +50,31 @@ def write_text(path, text):
             fh.write(text)
 
 
+def jsonable(obj):
+    """NaN / inf -> None and numpy scalars -> Python (JSON has no NaN).
+
+    >>> jsonable({"a": float("nan"), "b": [1.0]})
+    {'a': None, 'b': [1.0]}
+    """
+    import math
+
+    import numpy as np
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    return obj
+
+
 def write_json(path, obj):
     """Atomically write ``obj`` as indented JSON (NaN is refused: it is not valid JSON)."""
     write_text(path, json.dumps(obj, indent=2, allow_nan=False) + "\n")

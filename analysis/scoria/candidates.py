@@ -12,6 +12,10 @@ A candidate is one change of the baseline model, described by one strength (``--
   ``rolling_resistance.radius=pfc_effective``); ``KEY=A,B`` gives one candidate per level. A
   choice is on or off: the fingerprint is the difference of its runs from the baseline's, and the
   candidate is judged at that level only (strength 1, the baseline 0; nothing in between).
+* ``reading.NAME=v1,v2``: a reading of the measurement rather than a model change
+  (``reading.contact_tolerance=0.004,0.008``: what counts as a contact; :mod:`scoria.readings`).
+  Its runs are the baseline's own, read at each strength: no simulation. Strength = the
+  reading's value; neutral = its ``neutral`` (0: the DEM's own contacts). No context.
 * ``...@OTHER=VALUE[@...]``: context, set on every run of the candidate but not varied
   (``preparation.fill_mu_f=0.1,0.3@preparation.method=fill_then_switch``). Such a candidate's
   baseline is not a point of its curve (gravity deposition is no fill friction), so its
@@ -37,6 +41,7 @@ from typing import NamedTuple
 import yaml
 
 from .errors import ScoriaInputError
+from .readings import READINGS, check_reading, is_reading
 
 #: Params sections that do not describe the model: they never make two runs different models.
 NOT_MODEL = ("seed", "run", "command")
@@ -93,7 +98,7 @@ class Candidate(NamedTuple):
     key: str         #: the params key (table column) the plan varies, e.g. 'cohesion.strength'
     levels: list     #: plan strengths (numbers) or the one level of a categorical choice
     context: dict    #: other keys set on every run of the candidate {key: value}
-    kind: str        #: 'effect' | 'numeric' | 'categorical'
+    kind: str        #: 'effect' | 'numeric' | 'categorical' | 'reading'
 
     @property
     def anchored(self):
@@ -162,6 +167,14 @@ def parse_candidate(text):
             raise ScoriaInputError(f"--candidate {text}: '{k}' is given twice")
         context[k] = _value(v, text)
     head_name = key.split(".", 1)[0]
+    if is_reading(key):
+        values = [_value(v.strip(), text) for v in vals.split(",") if v.strip()] if eq else []
+        check_reading(key, values, f"--candidate {text}")
+        if context:
+            raise ScoriaInputError(f"--candidate {text}: a reading takes no context (it reads the baseline's runs)")
+        if len(set(values)) < 2:
+            raise ScoriaInputError(f"--candidate {text}: give two or more different strengths, e.g. {key}=0.004,0.008")
+        return [Candidate(key, key, [float(v) for v in values], {}, "reading")]
     if "." not in key:                                        # a library effect by its name
         if key not in library:
             raise ScoriaInputError(f"--candidate {text}: '{key}' is not in the library "
@@ -264,6 +277,9 @@ def model_diff(run, base):
     {'material.mu_f': 0.4}
     """
     a, b = model_settings(run), model_settings(base)
+    for k, spec in READINGS.items():         # a run read no other way is read at the neutral
+        a.setdefault(k, spec["neutral"])
+        b.setdefault(k, spec["neutral"])
     return {k: a.get(k) for k in sorted(set(a) | set(b)) if not _same(a.get(k), b.get(k))}
 
 
@@ -303,6 +319,8 @@ def neutral_of(c, base_run):
     """Strength at which candidate ``c`` equals the baseline (categorical: 0; context: None)."""
     if c.kind == "categorical":
         return 0.0
+    if c.kind == "reading":
+        return float(READINGS[c.key]["neutral"])
     if not c.anchored:
         return None
     if c.kind == "effect":
@@ -323,6 +341,8 @@ def strength_bounds(c, neutral):
     """
     if c.kind == "categorical":
         return None
+    if c.kind == "reading":
+        return tuple(float(v) for v in READINGS[c.key]["range"])
     effect = c.effect
     if effect and c.key.split(".", 1)[1] in PARAM_RANGES.get(effect, {}):
         return tuple(float(v) for v in PARAM_RANGES[effect][c.key.split(".", 1)[1]])
@@ -337,6 +357,9 @@ def check_candidates(candidates, baseline_runs):
     baseline value is not a number, a level equal to the baseline's."""
     settings = model_settings(baseline_runs[0])
     for c in candidates:
+        if c.kind == "reading":
+            _check_readable(c, baseline_runs)
+            continue
         keys = [c.key, *c.context]
         for k in keys:
             head = k.split(".", 1)[0]
@@ -358,6 +381,19 @@ def check_candidates(candidates, baseline_runs):
                                    "runs: give at least two values")
 
 
+def _check_readable(c, baseline_runs):
+    """A reading needs specimen runs with their packing and the analysis that chose the cmc."""
+    import os
+    specimens = [r for r in baseline_runs if r["kind"] == "specimen"]
+    if not specimens:
+        raise ScoriaInputError(f"--candidate {c.name}: a reading of the contacts needs specimen runs in --baseline")
+    for r in specimens:
+        for rel in ("spheres.txt", os.path.join("analysis", "analysis.json")):
+            if not os.path.isfile(os.path.join(r["dir"], rel)):
+                raise ScoriaInputError(f"--candidate {c.name}: {r['dir']} has no {rel} (a reading reads "
+                                       "the baseline's packings in the cmc of their analysis)")
+
+
 def _table_value(v, kind):
     """A table cell (a Python expression, scene/table.py): effect strengths as floats (as the
     effects' PARAMS take them), other numbers as given (an int key stays an int)."""
@@ -370,13 +406,15 @@ def plan_tables(observables, baseline_runs, candidates, seeds=None):
     Every (test, sample) that is measured and has a baseline run gets: the baseline at each seed,
     and each candidate at each level at each seed (the baseline's seeds, so that differences are
     paired: same initial cloud). One table per test (``# script: <test>``): one diagnosis uses
-    every test the measurements name.
+    every test the measurements name. A reading (kind ``reading``) has no rows: its runs are the
+    baseline's, read (:mod:`scoria.readings`).
     """
     from .runs import group_by_test
     groups = group_by_test(baseline_runs)
     needed = sorted({(o["test"], o["sample"]) for o in observables if (o["test"], o["sample"]) in groups})
     if not needed:
         raise ScoriaInputError("--baseline: no baseline run has the test and sample of any measurement")
+    candidates = [c for c in candidates if c.kind != "reading"]      # read, not simulated
     cols = sorted({k for c in candidates for k in c.column_values(c.levels[0])})
     tables, total = {}, 0
     for test in sorted({t for t, _ in needed}):

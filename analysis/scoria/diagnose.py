@@ -551,7 +551,9 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
                  f" at strength {a['strength']:.4g} ± {a['strength_sigma']:.2g}, 95 % interval [{lo:.4g}, {hi:.4g}]"
                  + (" (reaches the edge of the searched range: a bound, not an estimate)"
                     if a["at_edge_95"] else ""))
-        what = "missing effect" if a["candidate"].split(".", 1)[0] in EFFECTS else "model change"
+        head = a["candidate"].split(".", 1)[0]
+        what = ("missing effect" if head in EFFECTS else
+                "another reading of the measurement" if head == "reading" else "model change")
         out["message"] = (f"{what}: {a['candidate']}{where}"
                           + f" (chi2/dof {chi2_base / J:.3g} -> {a['chi2_per_dof']:.3g}, "
                           f"p = {a['p_value']:.2g})")
@@ -835,6 +837,8 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
     candidate its model differs by (:func:`scoria.candidates.candidate_of`); plan runs with the
     baseline's model join it. ``candidates``: list of :class:`scoria.candidates.Candidate`
     (default: the library's effects the baseline lacks). Runs of no candidate go to ``ignored``.
+    A reading candidate's runs are the baseline runs read at its levels (:mod:`scoria.readings`;
+    they count in ``n_read``, not in ``n_simulations``).
     Every test and sample measured counts in one chi^2; each candidate's ``evidence`` says how
     much each (test, sample) contributed, ``carried_by`` the one that contributed most.
     """
@@ -862,6 +866,18 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
         for c, s in hits:
             by_level.setdefault(c.name, {}).setdefault(s, []).append(r)
             neutral[c.name] = neutral_of(c, base)
+    derived = 0
+    cache = {}
+    for c in cand_list:                     # a reading: the baseline's runs read another way
+        if c.kind != "reading":
+            continue
+        from .readings import reading_runs
+        for r in reading_runs(baseline_runs, c, cache):
+            base = base_of[(r["kind"], r["sample"])]
+            for cand, s in candidates_of(model_diff(r, base), [c], base):
+                by_level.setdefault(cand.name, {}).setdefault(s, []).append(r)
+                neutral[cand.name] = neutral_of(cand, base)
+            derived += 1
     brows = _rows(baseline_runs)
     bvecs = [_vector(observables, row) for row in brows]
     _, meas, sigma, labels, names = bvecs[0][:5]
@@ -909,4 +925,5 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
     result["ignored"] = ignored
     result["baseline_effects"] = base_fx
     result["n_simulations"] = len(baseline_runs) + len(used)
+    result["n_read"] = derived              # runs read another way (readings): no simulations
     return result

@@ -317,7 +317,7 @@ class Packing:
         return 2.0 * float(self.radii.max())
 
 
-def load_packing(run_dir, domain=None, contact_tolerance=None):
+def load_packing(run_dir, domain=None, contact_tolerance=None, infer=False):
     """Load an export folder into a :class:`Packing`.
 
     Parameters
@@ -328,6 +328,9 @@ def load_packing(run_dir, domain=None, contact_tolerance=None):
     contact_tolerance : float, optional: relative gap tolerance for inferring contacts when
         there is no contacts.csv (default 0.01); given together with contacts.csv, the file
         wins and the tolerance is ignored.
+    infer : bool: infer the sphere contacts from the geometry even when contacts.csv exists
+        (another reading of the same packing, :mod:`scoria.readings`); the wall contacts are
+        still wall_contacts.csv's.
     """
     run_dir = os.fspath(run_dir)
     if not os.path.isdir(run_dir):
@@ -343,7 +346,7 @@ def load_packing(run_dir, domain=None, contact_tolerance=None):
     if contact_tolerance is not None and not float(contact_tolerance) >= 0:
         raise ScoriaInputError(f"--contact-tolerance must be >= 0, got {contact_tolerance!r}")
     cpath = os.path.join(run_dir, "contacts.csv")
-    contacts = read_contacts(cpath, radii.size) if os.path.isfile(cpath) else None
+    contacts = read_contacts(cpath, radii.size) if os.path.isfile(cpath) and not infer else None
     wpath = os.path.join(run_dir, "wall_contacts.csv")
     walls = read_wall_contacts(wpath, radii.size) if os.path.isfile(wpath) else None
     name = meta.get("name") or os.path.basename(os.path.normpath(os.path.abspath(run_dir)))

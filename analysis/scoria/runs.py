@@ -74,6 +74,30 @@ def _check_observables(doc, path):
             raise ScoriaInputError(f"{path}: field '{key}': {len(x)} {xk} but {len(y)} {yk}")
 
 
+def observable_values(analysis):
+    """``(values, sigmas)`` of the catalogue's observables an analysis JSON dict holds: values
+    {name: scalar or (x list, y list)}, sigmas {scalar name: one-sigma Monte Carlo uncertainty,
+    0 without one}. ``coordination_number_all`` comes from the ``coordination_all`` block.
+
+    >>> observable_values({"porosity": 0.4, "porosity_ci95": [0.39, 0.41], "n_spheres": 9})[0]
+    {'porosity': 0.4}
+    """
+    values, sigmas = {}, {}
+    whole = analysis.get("coordination_all")
+    if isinstance(whole, dict) and isinstance(whole.get("coordination_number"), (int, float)):
+        values["coordination_number_all"] = float(whole["coordination_number"])
+        sigmas["coordination_number_all"] = _sigma_from(whole, "coordination_number")
+    for key, val in analysis.items():
+        if key in CURVES and isinstance(val, dict):
+            xk, yk = CURVES[key][:2]
+            if isinstance(val.get(xk), list) and isinstance(val.get(yk), list) and val[xk]:
+                values[key] = (val[xk], val[yk])
+        elif is_finite_number(val) and key in SCALARS:
+            values[key] = float(val)
+            sigmas[key] = _sigma_from(analysis, key)
+    return values, sigmas
+
+
 def load_observables(run_dir):
     """Observables of one run folder: a dict with ``id``, ``dir``, ``kind``, ``sample``, ``seed``,
     ``effects``, ``params``, ``values`` {name: scalar or (x, y)}, ``sigmas`` {name: MC sigma}.
@@ -97,19 +121,7 @@ def load_observables(run_dir):
         raise ScoriaInputError(
             f"{run_dir}: no analysis JSON ({', '.join(ANALYSIS_FILES)}); run "
             f"'scoria {'repose' if meta['kind'] == 'repose' else 'analyze'} {run_dir}' first")
-    values, sigmas = {}, {}
-    whole = analysis.get("coordination_all")
-    if isinstance(whole, dict) and isinstance(whole.get("coordination_number"), (int, float)):
-        values["coordination_number_all"] = float(whole["coordination_number"])
-        sigmas["coordination_number_all"] = _sigma_from(whole, "coordination_number")
-    for key, val in analysis.items():
-        if key in CURVES and isinstance(val, dict):
-            xk, yk = CURVES[key][:2]
-            if isinstance(val.get(xk), list) and isinstance(val.get(yk), list) and val[xk]:
-                values[key] = (val[xk], val[yk])
-        elif is_finite_number(val) and key in SCALARS:
-            values[key] = float(val)
-            sigmas[key] = _sigma_from(analysis, key)
+    values, sigmas = observable_values(analysis)
     params = meta.get("params") or {}
     material = (params.get("material") or {}) if isinstance(params, dict) else {}
     gs = material.get("Gs", material["density"] / 1000.0 if isinstance(material.get("density"), (int, float)) else None)

@@ -1,10 +1,10 @@
 """Helpers shared by the commands (private: the commands re-use them, users do not).
 
 The domain and cmc options of ``analyze`` and ``psd`` and the packing they select, the PSD point
-count with its memory cap, and JSON-safe conversion of results (NaN -> null).
+count with its memory cap (JSON-safe conversion of results is scoria.atomic.jsonable).
 
->>> jsonable({"a": float("nan"), "b": [1.0]})
-{'a': None, 'b': [1.0]}
+>>> psd_points("1e5")
+100000
 """
 import os
 import sys
@@ -83,27 +83,6 @@ def load_packing_and_cmc(args, contact_tolerance=None):
             raise ScoriaInputError(f"--cmc-edge must be > 0, got {args.cmc_edge}")
         cmc = central_cube(packing, edge_over_dmax=args.cmc_edge, centre=args.cmc_centre)
     return packing, cmc
-
-def jsonable(obj):
-    """NaN / inf -> None and numpy scalars -> Python (JSON has no NaN)."""
-    import math
-
-    import numpy as np
-    if isinstance(obj, dict):
-        return {str(k): jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        v = float(obj)
-        return v if math.isfinite(v) else None
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
-
 
 def add_only_argument(p):
     """``--only NAME,...``: use these observables of the measurements file (compare, diagnose)."""

@@ -11,7 +11,8 @@ import sys
 from .. import options
 from ..atomic import write_json
 from ..outputs import check_folder, default_output, staged_folder
-from ._shared import MAX_PSD_POINTS, PSD_BYTES_PER_POINT, add_domain_cmc_arguments, jsonable, load_packing_and_cmc, psd_points  # noqa: F401
+from ..atomic import jsonable
+from ._shared import MAX_PSD_POINTS, PSD_BYTES_PER_POINT, add_domain_cmc_arguments, load_packing_and_cmc, psd_points  # noqa: F401
 
 EPILOG = """\
 headline values are measured in the central measurement cube (cmc): porosity of the cube,

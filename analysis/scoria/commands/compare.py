@@ -8,6 +8,7 @@ import os
 from ..atomic import write_json
 from ..compare import append_history, compare, history_record, residual_figure
 from ..text import comparison_lines
+from ..readings import parse_reading, read_run
 from ..runs import load_all
 from ..errors import ScoriaInputError
 from ._shared import add_only_argument, measurements_of
@@ -24,8 +25,20 @@ def register(sub):
     p.add_argument("--history", default="model_error_history.jsonl",
                    help="history file to append to (default ./model_error_history.jsonl)")
     p.add_argument("--no-history", action="store_true", help="do not append a history record")
+    p.add_argument("--reading", type=parse_reading_arg, default=None, metavar="KEY=VALUE",
+                   help="read the specimen runs another way before comparing (scoria.readings), e.g. "
+                        "reading.contact_tolerance=0.006: contacts counted within that relative gap")
     add_only_argument(p)
     p.set_defaults(func=run)
+
+
+def parse_reading_arg(text):
+    """argparse type of --reading: exit 2 with the one-line reason."""
+    import argparse
+    try:
+        return parse_reading(text)
+    except ScoriaInputError as exc:
+        raise argparse.ArgumentTypeError(str(exc).split(": ", 1)[-1]) from None
 
 
 def check_history(path, inputs):
@@ -46,10 +59,15 @@ def run(args):
                                    "which is replaced whole: keep the history outside it")
     obs = measurements_of(args, args.measurements)
     runs = load_all(args.run_dirs)
+    if args.reading:
+        cache = {}
+        runs = [read_run(r, *args.reading, cache) for r in runs]
     result = compare(obs, runs)
     record = history_record(result, runs, args.measurements)
     if args.only:
         record["only"] = args.only             # a selection's chi2 is not the whole file's
+    if args.reading:
+        record["reading"] = {args.reading[0]: args.reading[1]}
     with staged_folder(args.out, "compare", inputs=inputs) as tmp:
         write_json(os.path.join(tmp, "compare.json"), {**record, "rows": result["rows"],
                    "missing_reasons": result["missing"], "unmeasured": result["unmeasured"],

@@ -17,6 +17,7 @@ from ..atomic import write_json, write_text
 from ..runs import load_all
 from ..candidates import check_candidates, default_candidates, parse_candidate, plan_tables
 from ..compare import compare
+from ..readings import read_run
 from ..diagnose import LIBRARY, as_json, diagnose_runs, judge_rerun, rerun_strength
 from ..text import diagnosis_lines
 from ..errors import ScoriaInputError
@@ -101,7 +102,9 @@ def run(args):
             print(f"wrote {path}: run it with ./run_all.sh batch {path}")
         print(f"the diagnosis costs {total} simulations ({len(cands)} candidates: "
               + ", ".join(c.name if c.kind == "categorical" else
-                          f"{c.name} at {', '.join(f'{s:g}' for s in c.levels)}" for c in cands) + ")")
+                          f"{c.name} at {', '.join(f'{s:g}' for s in c.levels)}"
+                          + (" (read from the baseline's packings)" if c.kind == "reading" else "")
+                          for c in cands) + ")")
         return 0
     dirs = list(args.runs)
     for root in args.runs_from:
@@ -109,11 +112,15 @@ def run(args):
         if not found:
             raise ScoriaInputError(f"--runs-from {root}: no run folders (*/meta.yaml) there")
         dirs.extend(found)
-    if not dirs:
+    if not dirs and not all(c.kind == "reading" for c in cands):
         raise ScoriaInputError("give --plan DIR to write the runs needed, or --runs/--runs-from to collect them")
-    plan = load_all(dirs)
+    plan = load_all(dirs) if dirs else []            # readings alone read the baseline's runs
     result = diagnose_runs(obs, baseline, plan, candidates=cands)
     if rerun:
+        top = result["candidates"][0] if result["candidates"] else None
+        if top is not None and top.get("kind") == "reading":
+            # a reading is rerun by reading the fresh runs of the baseline's model at its strength
+            rerun = [read_run(r, top["key"], top["strength"]) for r in rerun]
         strength = rerun_strength(result, baseline, rerun, cands)       # bad --rerun: before writing
         judge_rerun(result, compare(obs, rerun), strength)
     for line in diagnosis_lines(result):
@@ -121,7 +128,8 @@ def run(args):
     if result["ignored"]:
         print(f"note: {len(result['ignored'])} run(s) ignored (not one effect away from the baseline, "
               f"or not a candidate): {', '.join(result['ignored'][:6])}")
-    print(f"the diagnosis used {result['n_simulations']} simulations")
+    print(f"the diagnosis used {result['n_simulations']} simulations"
+          + (f" and read {result['n_read']} of them another way" if result.get("n_read") else ""))
     write_json(args.out, as_json(result))
     print(f"wrote {args.out}")
     return 0

@@ -41,7 +41,8 @@ def run(args):
     from ..atomic import write_json
     from ..psd import analyze_psd
     from ..outputs import check_folder, default_output, staged_folder
-    from ._shared import jsonable, load_packing_and_cmc
+    from ..atomic import jsonable
+    from ._shared import load_packing_and_cmc
 
     out_dir = args.out or default_output("psd", args.run_dir)
     check_folder(out_dir, "psd", inputs=[args.run_dir])            # before any work
