@@ -28,6 +28,8 @@ Run (one simulation at a time by default: SCORIA_LOOP_JOBS=1; resumable, finishe
         # + the pair round: round 1's best pair of changes (scoria.pairs) rerun with both at once
     /usr/bin/python3 studies/paper_gap_study.py --joint --heaps-at 300   # the compared models, heaps at x 300
         [--next-round]                    # then round 3 on the pair model, heaps at x 300 (ROUND3)
+    /usr/bin/python3 studies/paper_gap_study.py --reading   # the contact tolerance beside the fill,
+        # pairs; compares read at the fitted tolerance -> results/paper_gap/<profile>_reading
     /usr/bin/python3 studies/paper_gap_study.py --transfer --profile quick --repose-profile quick \
         [--transfer-tests repose] [--transfer-seeds 1 2]   # the smoke fit and the paper's model, larger
 The joint plan's heaps use the repose profile's own density scaling (smoke: x 3000, which reads the
@@ -86,6 +88,10 @@ JOINT = [
     # grains sliding on the floor with one contact), so at 0.35 and 0.5
     "wall_friction.mu_w=0.35,0.5",
 ]
+#: ``--reading``: the contact definition (scoria.readings: the baseline's packings recounted within
+#: a relative gap T, no simulations) beside the fill friction, the change that fixed the smoke
+#: porosity; one plan, the pair of the two fitted from the one-at-a-time runs.
+READING = ["preparation.fill_mu_f=0.01,0.1,0.3,0.5" + FILL, "reading.contact_tolerance=0.0025,0.005,0.01,0.02"]
 #: Judged on the specimen only: relax_in_box prepares a closed box, which the heap's column is not.
 SPECIMEN_ONLY = ["preparation.method=relax_in_box"]
 JOINT_ONLY = ONLY + ",angle_of_repose_deg"
@@ -414,6 +420,58 @@ def joint(a, out, results, base):
              + (("compare_joint_pair",) if pair_sets else ()), text, "loop_output_joint.txt")
 
 
+def reading_round(a, out, results, base):
+    """``--reading``: the paper's n and N_c (cmc and all-spheres readings) diagnosed with the fill
+    friction and the contact tolerance (:data:`READING`), pairs included; then the loop's fix:
+    the best pair when its verdict is ``pair`` (else the best single change), the fill rerun at
+    its strength and both models compared read at the fitted tolerance (``compare --reading``)."""
+    runs = os.path.join(out, "runs")
+    scoria("diagnose", PAPER, "--only", ONLY, "--baseline", *base, "--plan", os.path.join(out, "plan_reading"),
+           "--plan-name", "paper_gap_reading", *candidate_args(READING))
+    plan = pool(table_jobs(os.path.join(out, "plan_reading", "paper_gap_reading_specimen.table"), runs),
+                a.profile, progress=True)
+    meas = {n: p for n, p in measurement_variants(out).items()
+            if n in ("coordination_number", "coordination_number_all")}
+    text, diag = {}, {}
+    for name, path in meas.items():
+        dj = os.path.join(out, f"diagnosis_reading_{name}.json")
+        text[f"diagnose_reading_{name}"] = scoria("diagnose", path, "--only", f"porosity,{name}", "--baseline",
+                                                  *base, "--runs", *plan, "--out", dj, *candidate_args(READING))
+        with open(dj) as fh:
+            diag[name] = json.load(fh)
+    hist = os.path.join(out, "history_reading.jsonl")
+    if os.path.exists(hist):
+        os.remove(hist)
+    fixes = {}
+    for name, d in diag.items():
+        by_name = {c["candidate"]: c for c in d["candidates"]}
+        chosen = ([{**by_name[n], "strength": v} for n, v in zip(d["pairs"][0]["candidates"], d["pairs"][0]["strengths"])]
+                  if d.get("pair_verdict") == "pair" else d["candidates"][:1])
+        model = [x for c in chosen if c["kind"] != "reading" for x in _fix_sets(c)]
+        tol = [c["strength"] for c in chosen if c["kind"] == "reading"]
+        fixed = pool([(os.path.join(runs, f"fixed-{'+'.join(model)}-seed{s}"), ["--seed", str(s)] + set_args(model))
+                      for s in SEEDS], a.profile, progress=True) if model else base
+        reading = ["--reading", f"reading.contact_tolerance={tol[0]:.4g}"] if tol else []
+        for tag, dirs, extra in (("baseline", base, []), ("fixed", fixed, reading)):
+            text[f"compare_reading_{name}_{tag}"] = scoria(
+                "compare", meas[name], "--only", f"porosity,{name}", *dirs, *extra,
+                "--out", os.path.join(out, f"compare_reading_{name}_{tag}"), "--history", hist)
+        fixes[name] = {"sets": model, "contact_tolerance": tol[0] if tol else None,
+                       "from": "pair" if d.get("pair_verdict") == "pair" else d["verdict"]}
+    text["history_reading"] = scoria("history", hist, "--figure", os.path.join(out, "history_reading.png"))
+    summary = {"profile": a.profile, "seeds": list(SEEDS), "only": ONLY, "candidates": READING, "fixes": fixes,
+               "pair_verdicts": {n: d.get("pair_verdict") for n, d in diag.items()},
+               "pairs": {n: (d["pairs"][0] if d.get("pairs") else None) for n, d in diag.items()},
+               "verdicts": _summary_of(diag)}
+    with open(os.path.join(out, "summary_reading.json"), "w") as fh:
+        json.dump(summary, fh, indent=2)
+    files = ["summary_reading.json", "history_reading.jsonl", "history_reading.png",
+             *[f"diagnosis_reading_{n}.json" for n in diag],
+             os.path.join("plan_reading", "paper_gap_reading_specimen.table")]
+    _publish(out, results, files, [f"compare_reading_{n}_{t}" for n in diag for t in ("baseline", "fixed")],
+             text, "loop_output_reading.txt")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--profile", default="smoke")
@@ -425,6 +483,8 @@ def main(argv=None):
                          "scaling S (docs/repose.md 'Density scaling')")
     ap.add_argument("--next-round", action="store_true",
                     help="with --heaps-at: then round 3 on the pair model at that scaling (ROUND3)")
+    ap.add_argument("--reading", action="store_true",
+                    help="the contact tolerance as a candidate beside the fill friction, pairs included (READING)")
     ap.add_argument("--transfer", action="store_true",
                     help="the paper's model and the smoke fit (--transfer-from) on --profile / --repose-profile")
     ap.add_argument("--transfer-from", default=os.path.join(ROOT, "results", "paper_gap", "smoke_joint",
@@ -437,6 +497,8 @@ def main(argv=None):
     out = os.path.abspath(a.out or os.path.join(ROOT, "runs", f"paper_gap_{a.profile}"))
     if a.next_round and a.heaps_at is None:
         ap.error("--next-round: only with --heaps-at S")
+    if a.reading and (a.joint or a.transfer):
+        ap.error("--reading: a specimen-only round of its own (not with --joint or --transfer)")
     if a.heaps_at is not None:               # before any run: it rebuilds a finished --joint's heaps
         if not a.joint:
             ap.error("--heaps-at: only with --joint")
@@ -465,6 +527,9 @@ def main(argv=None):
     os.makedirs(runs, exist_ok=True)
     base = pool([(os.path.join(runs, f"baseline-sample1-seed{s}"), ["--seed", str(s)]) for s in SEEDS],
                 a.profile, progress=True)
+    if a.reading:
+        return reading_round(a, out, os.path.abspath(a.results or os.path.join(
+            ROOT, "results", "paper_gap", f"{a.profile}_reading")), base)
     if a.joint:
         results = os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap", f"{a.profile}_joint"))
         if a.heaps_at is not None:

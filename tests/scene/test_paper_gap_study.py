@@ -22,6 +22,7 @@ import paper_gap_study as study  # noqa: E402
     (["--transfer", "--transfer-from", "MISSING"], "No such file"),
     (["--transfer", "--transfer-from", "NOFIX"], "names no fix3"),
     (["--transfer", "--transfer-tests", "heap"], "invalid choice"),
+    (["--reading", "--joint"], "--reading: a specimen-only round of its own"),
 ])
 def test_bad_options_are_refused_before_any_run(tmp_path, capsys, extra, words):
     (tmp_path / "nofix.json").write_text(json.dumps({"fix": ["material.mu_f=0.5"]}))
@@ -42,3 +43,15 @@ def test_the_committed_smoke_fit_is_a_valid_transfer_source():
         fit = json.load(fh)
     assert fit["fix_from"] in study.NC_DEFINITIONS
     assert all("=" in x for x in fit["fix3"])
+
+
+def test_the_reading_candidates_parse_and_plan_no_reading_rows():
+    """READING is valid --candidate text; only the fill friction becomes plan rows (a reading is read)."""
+    sys.path.insert(0, os.path.join(ROOT, "analysis"))
+    from scoria.candidates import parse_candidate, plan_tables
+    cands = [c for text in study.READING for c in parse_candidate(text)]
+    assert [c.kind for c in cands] == ["numeric", "reading"]
+    base = [{"kind": "specimen", "sample": "sample1", "seed": s, "profile": "smoke", "params": {}, "effects": {}}
+            for s in study.SEEDS]
+    _, total = plan_tables([{"test": "specimen", "sample": "sample1"}], base, cands)
+    assert total == len(study.SEEDS) * (1 + 4)
