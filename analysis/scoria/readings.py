@@ -40,6 +40,12 @@ from .atomic import jsonable
 from .domain import Box
 from .errors import ScoriaInputError
 
+#: The catalogue's observables that depend on the sphere contacts (what a contact reading
+#: recomputes, :func:`scoria.analyze.contact_measures`); a run's other observables are kept.
+CONTACT_OBSERVABLES = ("coordination_number", "coordination_number_no_rattlers",
+                       "coordination_number_with_walls", "coordination_number_all", "rattler_fraction",
+                       "rattler_fraction_all", "fabric_anisotropy", "gamma_alpha", "coordination_profile")
+
 #: key -> neutral strength (what every run without the key has), range, units, meaning
 READINGS = {
     "reading.contact_tolerance": {
@@ -131,6 +137,9 @@ def read_run(run, key, level, cache=None):
     out["derived_from"] = run.get("derived_from", run["dir"])
     if run["kind"] == "specimen" and key == "reading.contact_tolerance":
         values, sigmas = _contact_values(run, level, cache)
+        for name in CONTACT_OBSERVABLES:    # one undefined at this reading is not the run's old one
+            out["values"].pop(name, None)
+            out["sigmas"].pop(name, None)
         out["values"].update(values)
         out["sigmas"].update(sigmas)
     return out

@@ -10,7 +10,8 @@ import pytest
 from scoria.candidates import parse_candidate, plan_tables
 from scoria.errors import ScoriaInputError
 from scoria.measurements import save_measurements
-from scoria.readings import read_run
+from scoria.observables import OBSERVABLES
+from scoria.readings import CONTACT_OBSERVABLES, read_run
 from scoria.runs import load_observables
 
 from model_error_fixtures import run_scoria
@@ -77,6 +78,10 @@ def test_reading_at_zero_is_the_dem_count_and_at_t_the_brute_force_count(runs):
     assert at["values"]["porosity"] == run["values"]["porosity"]        # not a contact measure
     assert at["params"]["reading"] == {"contact_tolerance": 0.04} and at["derived_from"] == run["dir"]
     assert "reading" not in run["params"]                                # the source is untouched
+    assert set(CONTACT_OBSERVABLES) <= set(OBSERVABLES)
+    stale = {**run, "values": {**run["values"], "coordination_number_no_rattlers": 99.0}}
+    fresh = read_run(stale, "reading.contact_tolerance", 0.04)["values"].get("coordination_number_no_rattlers")
+    assert fresh != 99.0                       # recomputed or absent, never the source's stale value
     heap = {**run, "kind": "repose", "values": {"angle_of_repose_deg": 33.0}}
     assert read_run(heap, "reading.contact_tolerance", 0.04)["values"] == {"angle_of_repose_deg": 33.0}
 
