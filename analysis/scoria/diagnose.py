@@ -133,13 +133,22 @@ class ResponseModel:
     s0 : float, the strength of "effect absent" (the polynomial is in s - s0).
     scatter : array J, one run's seed-to-seed sigma (used when no strength has >= 2 runs, and
         as the floor of the pooled estimate).
+    replicates : int, optional: the runs at every strength are the same ``replicates`` packings
+        read another way (a reading, scoria.readings), not independent runs, given in the same
+        order at every strength (the k-th point of each strength is packing k). The variances
+        are then those of the mean of ``replicates`` independent curves, one per packing (the
+        quadratic's and the chords' from the per-packing fits: an observable the reading leaves
+        unchanged keeps the baseline's own variance), and the scatter counts ``replicates - 1``
+        dof, not the levels' pooled count. Should a strength lack some packing, the fit's
+        covariance is scaled by the runs over the packings instead (exact for a constant,
+        conservative otherwise).
 
     >>> m = ResponseModel([(0, np.array([0.])), (1, np.array([1.])), (2, np.array([2.]))], 0, np.array([0.1]))
     >>> round(float(m.predict(1.5)[0][0]), 6)
     1.5
     """
 
-    def __init__(self, points, s0, scatter):
+    def __init__(self, points, s0, scatter, replicates=None):
         s = _pool_close_levels(np.array([p[0] for p in points], float))
         y = np.array([np.asarray(p[1], float) for p in points])
         self.s0 = float(s0)
@@ -149,12 +158,16 @@ class ResponseModel:
         # per level: the sum of squared deviations from its mean (0 for a level of one run)
         ss = np.array([((y[s == v] - means[k]) ** 2).sum(axis=0) for k, v in enumerate(levels)])
         dof = int((counts - 1).sum())
-        self.scatter_dof = dof
         if dof > 0:
             pooled = np.sqrt(ss.sum(axis=0) / dof)
             self.scatter = np.maximum(pooled, np.asarray(scatter, float))
         else:
             self.scatter = np.asarray(scatter, float) * np.ones(y.shape[1])
+        if replicates is not None and dof > 0:
+            # paired levels (the same packings): the pooled estimate is the packings' scatter
+            # averaged over the levels, but it rests on replicates - 1 independent dof
+            dof = int(replicates) - 1
+        self.scatter_dof = dof
         # The seed scatter depends on the strength (near a threshold a level mixes columns that
         # stood and slumped: heap heights 0.058 and 0.102 m at 5 kPa, 0.157 and 0.156 at 15), so
         # the level means' variances are each level's own, moderated toward the pooled one with
@@ -166,6 +179,13 @@ class ResponseModel:
         W = np.diag(counts)
         self.cov_unit = np.linalg.pinv(G.T @ W @ G)          # times scatter_j^2 gives Cov_j
         self.coef = self.cov_unit @ G.T @ W @ means            # (degree+1, J)
+        # paired levels: the packings' own curves (n, levels, J), their coefficients (n, d+1, J)
+        self.paired = None
+        if replicates is not None and (counts == replicates).all() and replicates >= 2:
+            self.paired = np.stack([y[s == v] for v in levels], axis=1)
+            self.paired_coef = np.einsum("dl,nlj->ndj", np.linalg.pinv(G), self.paired)
+        elif replicates is not None:    # after the fit: only its covariance counts the packings
+            self.cov_unit = self.cov_unit * counts.sum() / float(replicates)
         self.levels, self.level_means, self.level_counts = levels, means, counts
         # A quadratic through a saturating response (monotone level means) overshoots: it invents
         # an extremum between the plan's strengths that no run shows (measured: N_c fell 3.39 ->
@@ -204,8 +224,10 @@ class ResponseModel:
         self.untested = False
         self.curvature_p = 1.0
         if len(levels) == 3 and self.degree == 2:
+            c2_var = (self.paired_coef[:, 2].var(axis=0, ddof=1) / len(self.paired_coef)
+                      if self.paired is not None else max(self.cov_unit[2, 2], 0.0) * self.scatter ** 2)
             with np.errstate(divide="ignore", invalid="ignore"):
-                t2 = self.coef[2] ** 2 / (max(self.cov_unit[2, 2], 0.0) * self.scatter ** 2)
+                t2 = self.coef[2] ** 2 / c2_var
             t2 = np.where(np.isfinite(t2), t2, 0.0)
             # the scatter is estimated (scatter_dof): F rather than chi^2, or seed noise in the
             # scatter calls straight lines curved (chi^2: 2-6 of 60 synthetic lines at p < 0.01)
@@ -237,6 +259,9 @@ class ResponseModel:
 
     def _quadratic(self, s):
         g = (float(s) - self.s0) ** np.arange(self.degree + 1)
+        if self.paired is not None:      # the spread of the packings' own curves at s
+            per = np.einsum("d,ndj->nj", g, self.paired_coef)
+            return g @ self.coef, per.var(axis=0, ddof=1) / len(per)
         return g @ self.coef, (g @ self.cov_unit @ g) * self.scatter ** 2
 
     def _interpolated(self, s):
@@ -247,6 +272,9 @@ class ResponseModel:
         k = int(np.clip(np.searchsorted(lv, s, side="right") - 1, 0, len(lv) - 2))
         w = (float(s) - lv[k]) / (lv[k + 1] - lv[k])
         n, v = self.level_counts, self.level_var
+        if self.paired is not None:      # the packings' own chords: levels k, k + 1 correlate
+            per = (1 - w) * self.paired[:, k] + w * self.paired[:, k + 1]
+            return k, w, self._segment_line(k, s), per.var(axis=0, ddof=1) / len(per)
         var = (1 - w) ** 2 * v[k] / n[k] + w ** 2 * v[k + 1] / n[k + 1]
         return k, w, self._segment_line(k, s), var
 
@@ -410,7 +438,7 @@ def fit_candidate(model, meas, sigma, mode="anchored", bounds=None, sigma_dof=No
 
 
 def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observable_of=None,
-                    extra=None, categorical=(), bounds=None, sigma_dof=None):
+                    extra=None, categorical=(), bounds=None, sigma_dof=None, replicated=()):
     """Rank candidate effects by how well each explains the measurements (see module doc).
 
     Parameters
@@ -422,6 +450,8 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
     neutral : {name: s0}, the strength of each candidate at which it equals the baseline (None:
         the baseline is not on the candidate's curve, which is fitted to its own runs).
     categorical : names of on/off candidates: their runs are at s = 1 (neutral 0), judged there.
+    replicated : names of readings: their runs are the baseline runs read at each strength
+        (``ResponseModel(..., replicates=len(baseline))``).
     bounds : {name: (lo, hi)} physical ranges of the strengths (None ends: open), see fit_candidate.
     sigma_dof : optional array J, the dof each measured sigma was estimated on (inf: exact); the
         baseline's terms are then those of ``scoria compare`` (Student's t with the measured and
@@ -459,7 +489,8 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
             model = ResponseModel(list(pts), min(p[0] for p in pts), b_scatter)
         else:
             mode = "categorical" if name in categorical else "anchored"
-            model = ResponseModel([(float(s0), y) for y in baseline] + list(pts), float(s0), b_scatter)
+            model = ResponseModel([(float(s0), y) for y in baseline] + list(pts), float(s0), b_scatter,
+                                  replicates=len(baseline) if name in replicated else None)
         fit = fit_candidate(model, meas, sigma, mode, (bounds or {}).get(name), sigma_dof)
         fixes, worsens = [], []
         for obs in dict.fromkeys(observable_of):
@@ -910,6 +941,7 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
                              observable_of=names,
                              extra=(xlabels, xbase, xcands) if xlabels and len(xbase) else None,
                              categorical={n for n in cands if of_name[n].kind == "categorical"},
+                             replicated={n for n in cands if of_name[n].kind == "reading"},
                              bounds={n: strength_bounds(of_name[n], neutral[n]) for n in cands},
                              sigma_dof=bvecs[0][6])
     for r in result["candidates"]:

@@ -367,8 +367,8 @@ def test_a_threshold_response_keeps_the_truth_inside_its_intervals(monkeypatch):
     assert covered >= 27 and "between levels" in shapes, (covered, shapes)
     init = dg.ResponseModel.__init__
 
-    def quadratic_only(self, *args):
-        init(self, *args)
+    def quadratic_only(self, *args, **kwargs):
+        init(self, *args, **kwargs)
         self.piecewise[:] = False
 
     monkeypatch.setattr(dg.ResponseModel, "__init__", quadratic_only)

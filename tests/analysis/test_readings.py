@@ -184,3 +184,24 @@ def test_compare_reads_the_runs_at_a_reading(runs, tmp_path):
     bad = run_scoria("compare", meas, *dirs, "--out", str(tmp_path / "c2"), "--no-history",
                      "--reading", "reading.contact_tolerance=0.3")
     assert bad.returncode == 2 and "outside its range" in bad.stderr and not os.path.exists(tmp_path / "c2")
+
+
+def test_a_readings_paired_levels_count_as_its_packings_not_as_more_runs():
+    """The levels of a reading are the baseline's packings again: an observable the reading leaves
+    alone (porosity) must get the baseline's own term, not a smaller variance from counting the
+    same 4 packings 5 times (which made the smoke reading 'worsen' the porosity: 12.4 -> 16.3)."""
+    from scoria.diagnose import diagnose_arrays
+    rng = np.random.default_rng(5)
+    base = np.column_stack([0.444 + rng.normal(0, 0.016, 4), 3.08 + rng.normal(0, 0.2, 4)])
+    levels = (0.0025, 0.005, 0.01, 0.02)
+    pts = [(t, row + np.array([0.0, 60 * t])) for t in levels for row in base]
+    meas, sigma = np.array([0.39, 3.83]), np.array([0.01, 0.1])
+    terms = {}
+    for replicated in ((), {"reading.contact_tolerance"}):
+        res = diagnose_arrays(meas, sigma, ["porosity", "N_c"], base, {"reading.contact_tolerance": pts},
+                              {"reading.contact_tolerance": 0.0}, replicated=replicated)
+        terms[bool(replicated)] = (res["baseline"]["terms"][0], res["candidates"][0]["terms"][0],
+                                   res["candidates"][0]["worsens"])
+    b, paired, worsens = terms[True]
+    assert paired == pytest.approx(b, rel=0.05) and worsens == []
+    assert terms[False][1] > 1.1 * terms[False][0]         # what counting 20 runs did
