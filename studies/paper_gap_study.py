@@ -28,8 +28,9 @@ Run (one simulation at a time by default: SCORIA_LOOP_JOBS=1; resumable, finishe
         # + the pair round: round 1's best pair of changes (scoria.pairs) rerun with both at once
     /usr/bin/python3 studies/paper_gap_study.py --joint --heaps-at 300   # the compared models, heaps at x 300
         [--next-round]                    # then round 3 on the pair model, heaps at x 300 (ROUND3)
-    /usr/bin/python3 studies/paper_gap_study.py --reading   # the contact tolerance beside the fill,
-        # pairs; compares read at the fitted tolerance -> results/paper_gap/<profile>_reading
+    /usr/bin/python3 studies/paper_gap_study.py --reading [--samples sample1 sample2]
+        # the contact tolerance beside the fill, pairs; compares read at the fitted tolerance
+        # -> results/paper_gap/<profile>_reading (both samples: <profile>_reading_both)
     /usr/bin/python3 studies/paper_gap_study.py --transfer --profile quick --repose-profile quick \
         [--transfer-tests repose] [--transfer-seeds 1 2]   # the smoke fit and the paper's model, larger
 The joint plan's heaps use the repose profile's own density scaling (smoke: x 3000, which reads the
@@ -439,18 +440,19 @@ def reading_round(a, out, results, base):
                                                   *base, "--runs", *plan, "--out", dj, *candidate_args(READING))
         with open(dj) as fh:
             diag[name] = json.load(fh)
-    hist = os.path.join(out, "history_reading.jsonl")
-    if os.path.exists(hist):
-        os.remove(hist)
     fixes = {}
-    for name, d in diag.items():
+    for name, d in diag.items():             # one history per N_c reading: its own measurements
+        hist = os.path.join(out, f"history_reading_{name}.jsonl")
+        if os.path.exists(hist):
+            os.remove(hist)                   # a resumed study rebuilds its history
         by_name = {c["candidate"]: c for c in d["candidates"]}
         chosen = ([{**by_name[n], "strength": v} for n, v in zip(d["pairs"][0]["candidates"], d["pairs"][0]["strengths"])]
                   if d.get("pair_verdict") == "pair" else d["candidates"][:1])
         model = [x for c in chosen if c["kind"] != "reading" for x in _fix_sets(c)]
         tol = [c["strength"] for c in chosen if c["kind"] == "reading"]
-        fixed = pool([(os.path.join(runs, f"fixed-{'+'.join(model)}-seed{s}"), ["--seed", str(s)] + set_args(model))
-                      for s in SEEDS], a.profile, progress=True) if model else base
+        fixed = pool([(os.path.join(runs, f"fixed-{'+'.join(model)}-{sample}-seed{s}"),
+                       ["--seed", str(s), "--sample", sample] + set_args(model))
+                      for sample in a.samples for s in SEEDS], a.profile, progress=True) if model else base
         reading = ["--reading", f"reading.contact_tolerance={tol[0]:.4g}"] if tol else []
         for tag, dirs, extra in (("baseline", base, []), ("fixed", fixed, reading)):
             text[f"compare_reading_{name}_{tag}"] = scoria(
@@ -458,14 +460,16 @@ def reading_round(a, out, results, base):
                 "--out", os.path.join(out, f"compare_reading_{name}_{tag}"), "--history", hist)
         fixes[name] = {"sets": model, "contact_tolerance": tol[0] if tol else None,
                        "from": "pair" if d.get("pair_verdict") == "pair" else d["verdict"]}
-    text["history_reading"] = scoria("history", hist, "--figure", os.path.join(out, "history_reading.png"))
-    summary = {"profile": a.profile, "seeds": list(SEEDS), "only": ONLY, "candidates": READING, "fixes": fixes,
+        text[f"history_reading_{name}"] = scoria("history", hist, "--figure",
+                                                 os.path.join(out, f"history_reading_{name}.png"))
+    summary = {"profile": a.profile, "samples": a.samples, "seeds": list(SEEDS), "only": ONLY,
+               "candidates": READING, "fixes": fixes,
                "pair_verdicts": {n: d.get("pair_verdict") for n, d in diag.items()},
                "pairs": {n: (d["pairs"][0] if d.get("pairs") else None) for n, d in diag.items()},
                "verdicts": _summary_of(diag)}
     with open(os.path.join(out, "summary_reading.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
-    files = ["summary_reading.json", "history_reading.jsonl", "history_reading.png",
+    files = ["summary_reading.json", *[f"history_reading_{n}.{e}" for n in diag for e in ("jsonl", "png")],
              *[f"diagnosis_reading_{n}.json" for n in diag],
              os.path.join("plan_reading", "paper_gap_reading_specimen.table")]
     _publish(out, results, files, [f"compare_reading_{n}_{t}" for n in diag for t in ("baseline", "fixed")],
@@ -483,6 +487,9 @@ def main(argv=None):
                          "scaling S (docs/repose.md 'Density scaling')")
     ap.add_argument("--next-round", action="store_true",
                     help="with --heaps-at: then round 3 on the pair model at that scaling (ROUND3)")
+    ap.add_argument("--samples", nargs="+", default=["sample1"], choices=["sample1", "sample2"],
+                    help="with --reading: the samples measured (both: the paper's n and N_c of each, "
+                         "4 points, so a pair of changes keeps dof to be judged)")
     ap.add_argument("--reading", action="store_true",
                     help="the contact tolerance as a candidate beside the fill friction, pairs included (READING)")
     ap.add_argument("--transfer", action="store_true",
@@ -499,6 +506,9 @@ def main(argv=None):
         ap.error("--next-round: only with --heaps-at S")
     if a.reading and (a.joint or a.transfer):
         ap.error("--reading: a specimen-only round of its own (not with --joint or --transfer)")
+    a.samples = list(dict.fromkeys(a.samples))
+    if a.samples != ["sample1"] and not a.reading:
+        ap.error("--samples: only with --reading (the other rounds measure sample 1)")
     if a.heaps_at is not None:               # before any run: it rebuilds a finished --joint's heaps
         if not a.joint:
             ap.error("--heaps-at: only with --joint")
@@ -525,11 +535,12 @@ def main(argv=None):
     results = os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap", a.profile))
     runs = os.path.join(out, "runs")
     os.makedirs(runs, exist_ok=True)
-    base = pool([(os.path.join(runs, f"baseline-sample1-seed{s}"), ["--seed", str(s)]) for s in SEEDS],
-                a.profile, progress=True)
+    base = pool([(os.path.join(runs, f"baseline-{sample}-seed{s}"), ["--seed", str(s), "--sample", sample])
+                 for sample in a.samples for s in SEEDS], a.profile, progress=True)
     if a.reading:
+        both = "_both" if len(a.samples) > 1 else ""
         return reading_round(a, out, os.path.abspath(a.results or os.path.join(
-            ROOT, "results", "paper_gap", f"{a.profile}_reading")), base)
+            ROOT, "results", "paper_gap", f"{a.profile}_reading{both}")), base)
     if a.joint:
         results = os.path.abspath(a.results or os.path.join(ROOT, "results", "paper_gap", f"{a.profile}_joint"))
         if a.heaps_at is not None:
