@@ -79,10 +79,14 @@ def scoria(*args, check=True):
 
 def simulate(job, profile, sample="sample1", command="specimen"):
     """One run via ``launch.py COMMAND`` (specimen or repose), then ``scoria analyze`` (or ``scoria
-    repose``); returns (out_dir, error text or ''). A run that already has its analysis JSON is
+    repose``); returns (out_dir, error text or ''). ``job`` is (out_dir, launcher arguments); a
+    ``--sample S`` among them is the run's sample (default ``sample``). A run that already has its analysis JSON is
     reused (resume after a kill); a heap is measured again every time (a second), so the current
     ``scoria repose`` judges it (it refuses a plug jammed in the lifted vessel: NOT_A_HEAP)."""
     out, args = job
+    if "--sample" in args:                   # a job may name its sample (a plan row of sample 2)
+        k = args.index("--sample")
+        sample, args = args[k + 1], args[:k] + args[k + 2:]
     analysis = os.path.join(out, "repose" if command == "repose" else "analysis", "analysis.json")
     if os.path.isfile(analysis) and command != "repose":
         return out, ""
@@ -144,7 +148,7 @@ def table_jobs(path, folder):
         sets = [f"{k}={v}" for k, v in row.items()
                 if k not in ("description", "sample", "profile", "seed") and v != "*"]
         jobs.append((os.path.join(folder, row["description"]),
-                     ["--seed", str(row["seed"])] + set_args(sets)))
+                     ["--seed", str(row["seed"]), "--sample", str(row["sample"])] + set_args(sets)))
     return jobs
 
 

@@ -23,6 +23,8 @@ import paper_gap_study as study  # noqa: E402
     (["--transfer", "--transfer-from", "NOFIX"], "names no fix3"),
     (["--transfer", "--transfer-tests", "heap"], "invalid choice"),
     (["--reading", "--joint"], "--reading: a specimen-only round of its own"),
+    (["--samples", "sample1", "sample2"], "--samples: only with --reading"),
+    (["--reading", "--samples", "sample3"], "invalid choice"),
 ])
 def test_bad_options_are_refused_before_any_run(tmp_path, capsys, extra, words):
     (tmp_path / "nofix.json").write_text(json.dumps({"fix": ["material.mu_f=0.5"]}))
@@ -55,3 +57,25 @@ def test_the_reading_candidates_parse_and_plan_no_reading_rows():
             for s in study.SEEDS]
     _, total = plan_tables([{"test": "specimen", "sample": "sample1"}], base, cands)
     assert total == len(study.SEEDS) * (1 + 4)
+
+
+def test_a_plan_row_of_sample_2_is_launched_as_sample_2(tmp_path, monkeypatch):
+    """table_jobs carries each row's sample to the launcher (a two-sample plan must not build sample
+    1 twice under sample 2's names)."""
+    sys.path.insert(0, os.path.join(ROOT, "analysis"))
+    import model_error_loop_study as loop
+    from scoria.candidates import parse_candidate, plan_tables
+    cands = [c for text in study.READING for c in parse_candidate(text)]
+    base = [{"kind": "specimen", "sample": smp, "seed": s, "profile": "smoke", "params": {}, "effects": {}}
+            for smp in ("sample1", "sample2") for s in (1, 2)]
+    tables, _ = plan_tables([{"test": "specimen", "sample": "sample1"}, {"test": "specimen", "sample": "sample2"}],
+                            base, cands)
+    table = tmp_path / "plan_specimen.table"
+    table.write_text(tables["specimen"])
+    calls = []
+    monkeypatch.setattr(loop.subprocess, "call", lambda cmd, **kw: calls.append(cmd) or 1)
+    for job in loop.table_jobs(str(table), str(tmp_path / "runs")):
+        loop.simulate(job, "smoke")
+    samples = {os.path.basename(c[c.index("--out") + 1]).split("-")[-2]: c[c.index("--sample") + 1] for c in calls}
+    assert samples == {"sample1": "sample1", "sample2": "sample2"}
+    assert all(c.count("--sample") == 1 for c in calls) and len(calls) == 2 * 2 * 4
