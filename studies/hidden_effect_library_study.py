@@ -41,9 +41,13 @@ from model_error_loop_study import ROOT, both_tests, candidate_args, pool, scori
 
 NOISE = os.path.join(ROOT, "params", "measurements", "smoke_noise.yaml")
 #: What a laboratory (specimen: bulk and lower-half porosity, N_c of all spheres by CT, rattlers,
-#: the floor's share of the weight; heap: angle, height, base diameter) gives.
+#: the floor's share of the weight; heap: angle, height, base diameter, and the vessel's drag on
+#: the lifting rod's load cell) gives. The drag is the one observable that saw wall friction at
+#: mid-range (-1.53 seed sd with 8 heaps a group, docs/model_error_loop.md "A tall column, and the
+#: vessel's drag").
 OBSERVABLES = ("porosity,porosity_lower_half,coordination_number_all,rattler_fraction_all,"
-               "floor_load_fraction,angle_of_repose_deg,heap_height,heap_base_diameter")
+               "floor_load_fraction,angle_of_repose_deg,heap_height,heap_base_diameter,"
+               "cylinder_drag_fraction")
 #: Four data seeds (a specimen and a heap each): with two, the clump heaps' angle sd was 0.15 deg
 #: (1 dof) where four reruns at the same sphericity gave 2.1 deg, and that understated sigma
 #: failed every rerun near the truth (docs/model_error_loop.md, the clumps row).
