@@ -53,7 +53,10 @@ DEFAULTS = {
     # these observables, both raise N_c; docs/model_error_loop.md)
     "outside": "cohesion.strength=15000",
     "outside_candidates": ["rolling_resistance.mu_r=0.25,0.8"],
-    "model_seeds": [1, 2, 3, 4], "data_seeds": [11, 12], "control_seeds": [13, 14], "plan_seeds": [1],
+    # four data seeds: with two, the data's sigma is a 1-dof sd, which compare takes as Student's t on
+    # 1 dof; on one machine's trajectory (2026-12-25) it read chi2/dof 3.74 (p 0.011) where three
+    # seed sets had given 6.3-21.9, and the CI test failed (docs/model_error_loop.md "The CI test")
+    "model_seeds": [1, 2, 3, 4], "data_seeds": [11, 12, 15, 16], "control_seeds": [13, 14], "plan_seeds": [1],
 }
 
 

@@ -34,6 +34,6 @@ observables:
   - {name: heap_base_diameter, test: repose, sample: sample1, value: 0.15, sigma: 0.003, units: m,
      kind: synthetic, source: "reading a smoke heap's base diameter to ~1/4 grain (3 mm)"}
   # the vessel's drag: a load cell on the lifting rod reads the rod's force during the lift's first
-  # part to ~1 % of the grains' weight (the seed sd of smoke heaps is ~0.04)
+  # part to ~1 % of the grains' weight (one smoke heap's seed sd: 0.02 at x 3000, 0.04 at x 300)
   - {name: cylinder_drag_fraction, test: repose, sample: sample1, value: 0.26, sigma: 0.01, units: "1",
      kind: synthetic, source: "a load cell on the lifting rod, ~1 % of the grains' weight"}

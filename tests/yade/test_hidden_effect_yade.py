@@ -6,8 +6,8 @@ Baseline = the simplest model a user starts from: the bare linear contact with s
 effect = rolling resistance mu_r = HIDDEN_MU_R (the paper's angularity proxy): measured on this
 profile it lowers N_c (all spheres) by ~0.9 and raises the cmc porosity by ~0.035, far above the
 seed scatter (docs/model_error_loop.md). Observables: cmc porosity, cmc and all-sphere
-coordination numbers. Synthetic measurements = two runs with the hidden effect (seeds 11, 12,
-not the model's) + noise (params/measurements/smoke_noise.yaml) via ``scoria measurements
+coordination numbers. Synthetic measurements = four runs with the hidden effect (seeds 11, 12,
+15, 16, not the model's) + noise (params/measurements/smoke_noise.yaml) via ``scoria measurements
 from-runs``. Candidates: rolling resistance (mu_r 0.25, 0.8) and cohesion (5, 15 kPa), one plan
 seed (wall friction, twisting resistance and clumps are left out: each costs two more runs, and
 the last two settle too slowly for CI). The loop: compare (must fail), diagnose --plan (its
@@ -19,21 +19,21 @@ cohesion (15 kPa, seeds 13, 14) diagnosed with rolling resistance as the only ca
 no confident match).
 
 Robust to other trajectories (issue 19): another CPU follows another trajectory, which another
-seed set stands in for. ``python3 studies/model_error_loop_study.py --profile smoke --out
-runs/studies/loop_vdof --seed-offsets 0,100,200`` (every seed + 0, 100, 200; 2026-12-24, the
-candidates' terms t-calibrated on their response model's dof too) gave, for the quantities
-asserted below: baseline chi2/dof 8.06 / 6.27 / 21.9, p 2e-5 / 3e-4 / 4e-14 (bound: fails and
-> 3; with the plug-in sigmas of before 165fef8 23.6 / 21.6 / 35.8: the data's sigma is the sd of
-2 runs plus noise, and its few dof now count); hidden data: verdict match, rolling resistance
-first, mu_r 0.31 / 0.34 / 0.48 with 95 % intervals [0.00, 1.0] / [0.12, 1.0] / [0.24, 1.0] (all
-hold the truth 0.5); after adding the fitted effect chi2/dof 0.12 / 0.28 / 0.19 (bound < 2); null
-control nothing_missing x 3; outside control nothing_missing / nothing_missing / not_in_library
-(bound: not a match; with diagnose's baseline terms equal to compare's, 31b366d, the second seed
-set's cohesion data pass the baseline at p 0.010).
+seed set stands in for. With two hidden-data seeds (until 2026-12-25) the data's sigma was a 1-dof
+sd, and compare's Student's t on 1 dof left the baseline's misfit at chi2/dof 6.3-21.9 over three
+seed sets (2026-12-24) but at 3.74 (p 0.011: passing) on the CPU of 2026-12-25's CI check, which
+failed. With four: ``python3 studies/model_error_loop_study.py --profile smoke --out
+runs/studies/loop_d4 --seed-offsets 0,100,200`` (every seed + 0, 100, 200; that machine, code
+5069569 plus the four seeds) gave, for the quantities asserted below: baseline chi2/dof 9.77 /
+12.3 / 13.7, p 2e-6 / 5e-8 / 6e-9 (bound: fails and > 3); hidden data: verdict match, rolling
+resistance first, mu_r 0.71 / 0.35 / 0.84 with 95 % intervals [0.20, 1.0] / [0.20, 1.0] / [0.26,
+1.0] (all hold the truth 0.5); after adding the fitted effect chi2/dof 0.16 / 0.60 / 0.30 (bound <
+2); null control nothing_missing x 3; outside control nothing_missing x 3, its baseline at p 0.11
+/ 0.054 / 0.024 (bound: not a match).
 
-Cost: 18 smoke simulations (4 baseline + 2 hidden data + 2 + 2 controls + 4 plan + 4 rerun), 8 of
-them for the diagnosis, run two at a time by studies/model_error_loop_study.py:
-558 s measured with other jobs on the 2 cores (docs/model_error_loop.md).
+Cost: 20 smoke simulations (4 baseline + 4 hidden data + 2 + 2 controls + 4 plan + 4 rerun), 8 of
+them for the diagnosis, run two at a time by studies/model_error_loop_study.py: 272-323 s per seed
+set on that machine, nothing else running (docs/model_error_loop.md).
 """
 import os
 import shutil
