@@ -41,7 +41,7 @@ from typing import NamedTuple
 import yaml
 
 from .errors import ScoriaInputError
-from .readings import READINGS, check_reading, is_reading
+from .readings import READINGS, check_readable, check_reading, is_reading
 
 #: Params sections that do not describe the model: they never make two runs different models.
 NOT_MODEL = ("seed", "run", "command")
@@ -383,15 +383,11 @@ def check_candidates(candidates, baseline_runs):
 
 def _check_readable(c, baseline_runs):
     """A reading needs specimen runs with their packing and the analysis that chose the cmc."""
-    import os
     specimens = [r for r in baseline_runs if r["kind"] == "specimen"]
     if not specimens:
         raise ScoriaInputError(f"--candidate {c.name}: a reading of the contacts needs specimen runs in --baseline")
     for r in specimens:
-        for rel in ("spheres.txt", os.path.join("analysis", "analysis.json")):
-            if not os.path.isfile(os.path.join(r["dir"], rel)):
-                raise ScoriaInputError(f"--candidate {c.name}: {r['dir']} has no {rel} (a reading reads "
-                                       "the baseline's packings in the cmc of their analysis)")
+        check_readable(r["dir"], f"--candidate {c.name}")
 
 
 def _table_value(v, kind):

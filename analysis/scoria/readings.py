@@ -88,13 +88,15 @@ def parse_reading(text):
     return key.strip(), value
 
 
-def _specimen_analysis(folder):
-    path = os.path.join(folder, "analysis", "analysis.json")
-    if not os.path.isfile(path):
-        raise ScoriaInputError(f"{folder}: no analysis/analysis.json to read the cmc from "
-                               f"(a reading recomputes the contacts in the cmc 'scoria analyze' used)")
-    with open(path, encoding="utf-8") as fh:
-        return json.load(fh)
+def check_readable(folder, where=None):
+    """Refuse, in one line, a specimen folder a contact reading cannot read: it needs the packing
+    (spheres.txt) and the analysis whose cmc it recounts in (analysis/analysis.json). ``where``
+    prefixes the message (the option that asked for the reading). Returns the analysis path."""
+    for rel in ("spheres.txt", os.path.join("analysis", "analysis.json")):
+        if not os.path.isfile(os.path.join(folder, rel)):
+            raise ScoriaInputError(f"{where + ': ' if where else ''}{folder} has no {rel} (a reading reads "
+                                   "the packing in the cmc of its analysis, 'scoria analyze')")
+    return os.path.join(folder, "analysis", "analysis.json")
 
 
 def _contact_values(run, tolerance, cache):
@@ -105,9 +107,8 @@ def _contact_values(run, tolerance, cache):
     folder = run.get("derived_from", run["dir"])        # a derived run is read from its source
     key = (folder, float(tolerance))
     if key not in cache:
-        if not os.path.isfile(os.path.join(folder, "spheres.txt")):
-            raise ScoriaInputError(f"{folder}: no spheres.txt: a reading needs the packing itself")
-        analysis = _specimen_analysis(folder)
+        with open(check_readable(folder), encoding="utf-8") as fh:
+            analysis = json.load(fh)
         cmc = analysis.get("cmc")
         if not (isinstance(cmc, dict) and "min" in cmc and "max" in cmc):
             raise ScoriaInputError(f"{folder}/analysis/analysis.json: field 'cmc' is missing (an "
