@@ -87,3 +87,24 @@ def test_curve_checks():
         gsd.check_curve([1, 2, 3], [5, 60, 100])
     with pytest.raises(ValueError, match="no Dmax"):
         gsd.check_curve([1, 2, 3], [0, 60, 90])
+
+
+@pytest.mark.parametrize("sample,cut", [("sample1", None), ("sample2", 2.36), ("sample2", 4.2)])
+def test_intercepts_per_area_matches_sampled_spheres(sample, cut):
+    # N_A = N_V E[D] in closed form against the same quantity of spheres drawn by the sampler
+    g = _table(sample)
+    sizes, passing = g["sieve_mm"], g["passing_percent"]
+    if cut:
+        sizes, passing = gsd.truncate_below(sizes, passing, cut)
+    d = np.asarray(gsd.sample_diameters(sizes, passing, 2e-3, seed=3))
+    sampled = 0.6 * d.mean() / np.mean(math.pi / 6 * d ** 3)
+    assert gsd.intercepts_per_area(sizes, passing, 0.4) == pytest.approx(sampled, rel=0.02)
+
+
+def test_intercepts_per_area_falls_with_the_cut_and_rejects_bad_porosity():
+    g = _table("sample2")
+    values = [gsd.intercepts_per_area(*gsd.truncate_below(g["sieve_mm"], g["passing_percent"], c), 0.39)
+              for c in (1.18, 2.36, 4.2)]
+    assert values[0] > values[1] > values[2]
+    with pytest.raises(ValueError, match="porosity"):
+        gsd.intercepts_per_area(g["sieve_mm"], g["passing_percent"], 1.0)

@@ -104,6 +104,30 @@ def spheres_per_solid_volume(sizes_mm, passing_percent):
     return n
 
 
+def intercepts_per_area(sizes_mm, passing_percent, porosity):
+    """Expected number of grains a plane cuts per m^2 of a packing of this curve (1/m^2).
+
+    Definition (Auvinet 1986, the paper's Figure 11): N_A = N_V E[D], the spheres per m^3 of
+    packing times their number-mean diameter, with N_V = (1 - n) / E[V] for porosity n. With the
+    mass uniform in log D inside each sieve interval, N_A = (1 - n) (6 / pi) E_mass[1 / D^2].
+
+    Example: a near-uniform 10 mm curve at n = 0.4 gives (1 - n) 6 / (pi D^2) ~ 11,459 /m^2.
+
+    >>> round(intercepts_per_area([9.999, 10.001], [0.0, 100.0], 0.4))
+    11459
+    """
+    d, p = check_curve(sizes_mm, passing_percent)
+    if not 0.0 <= porosity < 1.0:
+        raise ValueError(f"porosity {porosity!r}: must be in [0, 1)")
+    dm = d * 1e-3
+    e_inv_d2 = 0.0
+    for i in range(d.size - 1):
+        frac = (p[i + 1] - p[i]) / 100.0
+        if frac > 0:
+            e_inv_d2 += frac * (dm[i] ** -2 - dm[i + 1] ** -2) / (2.0 * math.log(dm[i + 1] / dm[i]))
+    return (1.0 - porosity) * 6.0 / math.pi * e_inv_d2
+
+
 def _mean_inverse_volume(d1, d2):
     """E[1 / (pi/6 D^3)] when the MASS in [d1, d2] is uniform in log D."""
     return (d1 ** -3 - d2 ** -3) / (3.0 * math.log(d2 / d1)) * 6.0 / math.pi
