@@ -13,7 +13,6 @@ pair, in the order given) the difference B - A, its size over the pooled one-run
 Exit 2 (one line) on a group with fewer than 2 runs, a run without its analysis, an unknown group
 in --pairs or an --json that is a folder, before anything is printed.
 """
-import argparse
 import itertools
 import json
 import math
@@ -21,6 +20,10 @@ import os
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "analysis"))
+
+from scoria.cli import OneLineParser  # noqa: E402
 
 #: (column, how to read it from analysis.json)
 COLUMNS = (
@@ -67,7 +70,7 @@ def _fmt(v):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = OneLineParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--group", nargs="+", action="append", required=True, metavar="NAME RUN",
                     help="a group's name, then its analysed run folders")
     ap.add_argument("--pairs", nargs="+", default=None, metavar="A:B")

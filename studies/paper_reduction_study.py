@@ -26,8 +26,10 @@ import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "yade_scripts"))
+sys.path.insert(0, os.path.join(ROOT, "analysis"))
 
 from scene import gsd  # noqa: E402
+from scoria.cli import OneLineParser  # noqa: E402
 
 SAMPLES = ("sample1", "sample2")
 EDGE_M = 0.30   # the paper's cube (paper_reference.yaml specimen.edge_m)
@@ -84,7 +86,7 @@ def _cuts(text):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = OneLineParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cuts", type=_cuts, default=_cuts("0,1.18,1.7,2.36,3.35,4.2,4.75"))
     ap.add_argument("--out", default=None)
     a = ap.parse_args(argv)

@@ -33,3 +33,6 @@ def test_difference_in_sd_units_and_bad_input(tmp_path):
                  ["--group", "A", *a, "--group", "B", *b, "--pairs", "A:C"]):
         r = subprocess.run([sys.executable, STUDY, *args], capture_output=True, text=True)
         assert r.returncode == 2 and r.stdout == "" and r.stderr.startswith("error:"), args
+        assert len(r.stderr.strip().splitlines()) == 1, args
+    r = subprocess.run([sys.executable, STUDY, "--group"], capture_output=True, text=True)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1

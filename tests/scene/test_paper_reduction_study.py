@@ -29,5 +29,5 @@ def test_bad_input_exits_2(tmp_path):
     f.write_text("x")
     for args in (["--cuts", "1,a"], ["--cuts", "25"], ["--out", str(f)]):
         r = subprocess.run([sys.executable, STUDY, *args], capture_output=True, text=True)
-        assert r.returncode == 2 and r.stderr.strip(), args
+        assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, args
     assert f.read_text() == "x"
