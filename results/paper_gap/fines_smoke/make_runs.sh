@@ -2,7 +2,7 @@
 # issue 18: one sample on smoke with the fines kept down to 2.36 mm (smoke cuts at 6.3 mm), seeds given.
 # The final stage ends once the skeleton (>= 2 contacts) is at rest and every grain is below 100 x
 # the criterion's kinetic energy: with F = 3 and the plain criterion, contactless fines kept hopping
-# at ~0.1 m/s (Ek ratio 8e-5 - 3e-4, the skeleton at rest) for > 250,000 final-stage steps.
+# at ~0.1 m/s (Ek ratio 8e-5 - 3e-4, the skeleton at rest) for up to ~230,000 final-stage steps.
 # A run that reached its final stage with F = 3 is forked from its start (the same deposit and unloading).
 s=$1; shift
 SETS="--set specimen.truncate_below_mm=2.36 --set equilibrium.max_steps=1500000 --set run.checkpoint_interval_s=120"
