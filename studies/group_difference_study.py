@@ -24,17 +24,19 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "analysis"))
 
 from scoria.cli import OneLineParser  # noqa: E402
+from scoria.runs import observable_values  # noqa: E402
 
-#: (column, how to read it from analysis.json)
+#: (column, catalogue observable read by scoria.runs.observable_values, or an analysis.json field)
 COLUMNS = (
-    ("n", lambda a: a["porosity"]),
-    ("N_c cmc", lambda a: a["coordination_number"]),
-    ("N_c cmc no rattlers", lambda a: a["coordination_number_no_rattlers"]),
-    ("N_c all", lambda a: a["coordination_all"]["coordination_number"]),
-    ("rattlers all", lambda a: a["rattler_fraction_all"]),
-    ("mean pore / Dmax", lambda a: a.get("psd_mean_over_dmax", float("nan"))),
-    ("spheres in cmc", lambda a: a["n_spheres_in_cmc"]),
+    ("n", "porosity"),
+    ("N_c cmc", "coordination_number"),
+    ("N_c cmc no rattlers", "coordination_number_no_rattlers"),
+    ("N_c all", "coordination_number_all"),
+    ("rattlers all", "rattler_fraction_all"),
+    ("mean pore / Dmax", "psd_mean_over_dmax"),      # NaN when the analysis has no PSD
+    ("spheres in cmc", "n_spheres_in_cmc"),          # a count, not an observable
 )
+OPTIONAL = {"psd_mean_over_dmax"}
 
 
 def read_group(runs):
@@ -45,7 +47,10 @@ def read_group(runs):
         try:
             with open(path) as f:
                 a = json.load(f)
-            rows.append([float(get(a)) for _, get in COLUMNS])
+            values = observable_values(a)[0]
+            values["n_spheres_in_cmc"] = a["n_spheres_in_cmc"]
+            rows.append([float(values.get(k, float("nan")) if k in OPTIONAL else values[k])
+                         for _, k in COLUMNS])
         except (OSError, ValueError, KeyError, TypeError) as exc:
             raise ValueError(f"{path}: cannot read ({exc.__class__.__name__}: {exc})")
     return np.array(rows)

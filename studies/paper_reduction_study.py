@@ -55,8 +55,7 @@ def paper_values():
 
 def curve_row(sizes, passing, cut_mm, porosity, edge_m=EDGE_M):
     """Cu, spheres in a cube of ``edge_m`` and N_A (1/m^2) of the curve cut below ``cut_mm``."""
-    if cut_mm > sizes[0]:
-        sizes, passing = gsd.truncate_below(sizes, passing, cut_mm)
+    sizes, passing = gsd.truncate_below(sizes, passing, cut_mm)     # unchanged at cut <= Dmin
     c = gsd.coefficients(sizes, passing)
     n_cube = gsd.spheres_per_solid_volume(sizes, passing) * (1.0 - porosity) * edge_m ** 3
     return {"cut_mm": cut_mm, "Dmin_mm": c["Dmin"], "Cu": c["Cu"], "Cc": c["Cc"],

@@ -93,9 +93,7 @@ def test_curve_checks():
 def test_intercepts_per_area_matches_sampled_spheres(sample, cut):
     # N_A = N_V E[D] in closed form against the same quantity of spheres drawn by the sampler
     g = _table(sample)
-    sizes, passing = g["sieve_mm"], g["passing_percent"]
-    if cut:
-        sizes, passing = gsd.truncate_below(sizes, passing, cut)
+    sizes, passing = gsd.truncate_below(g["sieve_mm"], g["passing_percent"], cut)   # None: whole curve
     d = np.asarray(gsd.sample_diameters(sizes, passing, 2e-3, seed=3))
     sampled = 0.6 * d.mean() / np.mean(math.pi / 6 * d ** 3)
     assert gsd.intercepts_per_area(sizes, passing, 0.4) == pytest.approx(sampled, rel=0.02)

@@ -93,15 +93,7 @@ def truncate_below(sizes_mm, passing_percent, dcut_mm):
 
 def spheres_per_solid_volume(sizes_mm, passing_percent):
     """Expected number of spheres per m^3 of solid for a curve (sizes in mm), as sampled here."""
-    d, p = check_curve(sizes_mm, passing_percent)
-    dm = d * 1e-3
-    n = 0.0
-    for i in range(d.size - 1):
-        frac = (p[i + 1] - p[i]) / 100.0
-        if frac <= 0:
-            continue
-        n += frac * _mean_inverse_volume(dm[i], dm[i + 1])
-    return n
+    return _mass_mean(sizes_mm, passing_percent, _mean_inverse_volume)
 
 
 def intercepts_per_area(sizes_mm, passing_percent, porosity):
@@ -116,16 +108,20 @@ def intercepts_per_area(sizes_mm, passing_percent, porosity):
     >>> round(intercepts_per_area([9.999, 10.001], [0.0, 100.0], 0.4))
     11459
     """
-    d, p = check_curve(sizes_mm, passing_percent)
     if not 0.0 <= porosity < 1.0:
         raise ValueError(f"porosity {porosity!r}: must be in [0, 1)")
-    dm = d * 1e-3
-    e_inv_d2 = 0.0
-    for i in range(d.size - 1):
-        frac = (p[i + 1] - p[i]) / 100.0
-        if frac > 0:
-            e_inv_d2 += frac * (dm[i] ** -2 - dm[i + 1] ** -2) / (2.0 * math.log(dm[i + 1] / dm[i]))
+    e_inv_d2 = _mass_mean(sizes_mm, passing_percent,
+                          lambda d1, d2: (d1 ** -2 - d2 ** -2) / (2.0 * math.log(d2 / d1)))
     return (1.0 - porosity) * 6.0 / math.pi * e_inv_d2
+
+
+def _mass_mean(sizes_mm, passing_percent, interval_mean):
+    """E_mass[f(D)] of a curve: each sieve interval's mass fraction times ``interval_mean(d1, d2)``,
+    the mean of f over [d1, d2] (m) with the mass uniform in log D."""
+    d, p = check_curve(sizes_mm, passing_percent)
+    dm = d * 1e-3
+    return sum((p[i + 1] - p[i]) / 100.0 * interval_mean(dm[i], dm[i + 1])
+               for i in range(d.size - 1) if p[i + 1] > p[i])
 
 
 def _mean_inverse_volume(d1, d2):
