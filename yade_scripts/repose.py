@@ -119,6 +119,7 @@ def main():
     from scene.checkpoint import exit_if_exported, resume_or_build
     from scene.equilibrium import NotSettled, exit_not_settled, run_to_equilibrium
     from scene.export import export_run
+    from scene.protocol import install_twist_quench
     from scene.spec import spec_from_params
     exit_if_exported(params, out_dir, "repose")
     print("[repose] " + P.describe_scaling(params), flush=True)
@@ -128,6 +129,12 @@ def main():
     spec = spec_from_params(params)
     print(f"[repose] effects {spec.applied}; time saving {spec.time_saving}", flush=True)
     state, ckpt_dir = resume_or_build(params, out_dir, lambda: build(params, spec, rep), "repose")
+    # a contact law without a twisting moment (the bare contact, eta_twist = 0) leaves a grain
+    # spinning on its one contact forever: a twist-free smoke heap held Ek ratio 1.5e-4 in grains
+    # at 22 rad/s on the floor until the hard limit (docs/repose.md); as in the specimen's deposit
+    if install_twist_quench(params):
+        print(f"[repose] twist quench on: nothing resists a spin about a contact normal, so every "
+              f"{params['numerics']['rattler_quench_every']} steps a grain on one contact loses it", flush=True)
     if "resumed_at_step" in state:
         print(f"[repose] continuing stage '{state['stage']}'", flush=True)
     try:

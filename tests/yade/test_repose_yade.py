@@ -132,8 +132,12 @@ def trio(tmp_path_factory):
         res = launch("repose", "--sample", "sample1", "--profile", "smoke", "--out", str(run),
                      "--set", f"mu_r={mu_r}", "--set", f"mu_f={MU_F_LOW}", timeout=240)
         assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+        TRIO_LOGS[mu_r] = res.stdout
         out[mu_r] = (run, measure_run(run))
     return out
+
+
+TRIO_LOGS = {}
 
 
 @pytest.mark.yade
@@ -192,3 +196,24 @@ def test_scoria_repose_cli_on_a_real_heap(trio, tmp_path):
     data = json.loads((tmp_path / "a" / "analysis.json").read_text())
     assert data["angle_of_repose_ci95"][0] < data["angle_of_repose_deg"] < data["angle_of_repose_ci95"][1]
     assert 0 < data["heap_height"] < data["heap_base_diameter"]
+
+
+TWIST_QUENCH_LINE = "[repose] twist quench on"
+
+
+@pytest.mark.yade
+def test_twist_free_heap_is_quenched_and_settles(trio, tmp_path):
+    """eta_twist = 0 (the twist-free contact of PFC's rolling model): nothing stops a grain
+    spinning on its one contact, so the heap needs the specimen's twist quench. Without it the
+    smoke heap of seed 1 at x 300 hit the hard limit (301,350 steps, Ek ratio 1.5e-4, 3 grains at
+    8-24 rad/s about their floor contact's normal); with it the same heap settled at 116,550
+    steps and this one (x 3000) at 36,750. The trio's heaps have a twist spring: no quench."""
+    run = tmp_path / "twist_free"
+    res = launch("repose", "--sample", "sample1", "--profile", "smoke", "--out", str(run),
+                 "--set", "twisting_resistance.eta_twist=0", timeout=300)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    assert TWIST_QUENCH_LINE in res.stdout
+    meta = yaml.safe_load((run / "meta.yaml").read_text())
+    assert meta["equilibrium"]["met"] is True and meta["repose"]["at_rest"] is True
+    assert meta["effects"]["twisting_resistance"]["eta_twist"] == 0.0
+    assert all(TWIST_QUENCH_LINE not in log for log in TRIO_LOGS.values()) and len(TRIO_LOGS) == len(MU_RS)

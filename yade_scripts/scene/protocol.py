@@ -72,20 +72,23 @@ def twist_is_unresisted():
 
 
 def install_twist_quench(params):
-    """Deposit and unloading: every numerics.rattler_quench_every steps, a grain with a single
+    """Deposit and unloading of a specimen, every stage of a heap (repose.py): every
+    numerics.rattler_quench_every steps, a grain with a single
     contact loses its spin about that contact's normal (``_remove_sole_contact_twist``), but only
     when no twist law exists (``twist_is_unresisted``); with a moment law the twist spring and the
     local damping stop it. Idempotent (a resumed run re-installs it); the final stage's rattler
-    quench does the same and more, and replaces it."""
+    quench does the same and more, and replaces it. Returns True when the quench is on."""
     import __main__
     from yade.wrapper import PyRunner
     every = int(params["numerics"]["rattler_quench_every"])
     engines = [e for e in O.engines if getattr(e, "label", "") != TWIST_QUENCH]
-    if every > 0 and twist_is_unresisted():
+    on = every > 0 and twist_is_unresisted()
+    if on:
         grains = [b for b in O.bodies if b is not None and b.dynamic and isinstance(b.shape, Sphere)]
         setattr(__main__, TWIST_QUENCH, lambda: _twist_quench(grains))
         engines.append(PyRunner(command=TWIST_QUENCH + "()", iterPeriod=every, label=TWIST_QUENCH))
     O.engines = engines
+    return on
 
 
 def _rattler_quench(grains, gravity):
