@@ -5,7 +5,10 @@ A candidate is one change of the baseline model, described by one strength (``--
 * ``NAME`` or ``NAME.PARAM=v1,v2``: an effect of the library (``cohesion``,
   ``cohesion.strength=5000,15000``), added to the baseline, or, when the baseline has it, one of
   its parameters changed (the effect is there but too weak: ``rolling_resistance.mu_r=0.8,1.2``).
-  Strength = the parameter; neutral = where the effect is absent (the LIBRARY) or the baseline's.
+  Strength = the parameter; neutral = where the effect is absent (the LIBRARY) or the baseline's,
+  or none when the baseline gives the effect an unbounded strength (``UNCAPPED_WITH``:
+  twisting_resistance beside rolling_resistance, whose twist spring has no cap): such a
+  candidate is fitted to its own runs (an effect candidate has >= 2 levels anyway).
 * ``SECTION.KEY=v1,v2``: any numeric params key (``material.mu_f=0.4,0.55``,
   ``specimen.truncate_below_mm=2.36,3.35``). Strength = the value; neutral = the baseline's.
 * ``KEY=LEVEL``: a categorical choice (``preparation.method=fill_then_switch``,
@@ -71,6 +74,12 @@ EFFECTS = _effects_library()
 LIBRARY = {name: (e["diagnosis"]["strength"], e["diagnosis"]["absent_at"], tuple(e["diagnosis"]["plan"]))
            for name, e in EFFECTS.items() if e.get("diagnosis")}
 
+#: effect -> the effects that, in a baseline without it, give it an unbounded strength (DIAGNOSIS
+#: ``uncapped_with``): a moment-law contact (rolling_resistance) has an uncapped elastic twist
+#: spring, eta_twist = infinity, so such a baseline is no point of twisting_resistance's axis.
+UNCAPPED_WITH = {name: tuple(e["diagnosis"].get("uncapped_with", ())) for name, e in EFFECTS.items()
+                 if e.get("diagnosis")}
+
 #: Ranges of the numeric parameters of the library's effects (their PARAMS "range"): a candidate
 #: strength outside is refused before a plan is written (the launcher would refuse the table row
 #: after the other runs had started).
@@ -80,9 +89,19 @@ PARAM_RANGES = {name: {p: tuple(m["range"]) for p, m in EFFECTS[name]["params"].
 
 def neutral_strength(effect, param, base_effects, base_params):
     """Strength of ``effect.param`` at which the baseline is unchanged: the baseline's own value if
-    it has the effect, else the LIBRARY neutral (a number or a dotted params key), else 0."""
+    it has the effect; None (no such strength: the candidate is fitted to its own runs) if the
+    baseline has an effect that makes this one unbounded (UNCAPPED_WITH); else the LIBRARY neutral
+    (a number or a dotted params key), else 0.
+
+    >>> neutral_strength("twisting_resistance", "eta_twist", {}, {})
+    0.0
+    >>> print(neutral_strength("twisting_resistance", "eta_twist", {"rolling_resistance": {"mu_r": 0.6}}, {}))
+    None
+    """
     if effect in base_effects and param in (base_effects[effect] or {}):
         return float(base_effects[effect][param])
+    if effect not in base_effects and any(e in base_effects for e in UNCAPPED_WITH.get(effect, ())):
+        return None
     neutral = LIBRARY.get(effect, (None, 0.0))[1]
     if isinstance(neutral, str):
         node = base_params
@@ -229,8 +248,24 @@ def parse_candidate(text):
 
 
 def default_candidates(base_effects):
-    """The library's effects that the baseline lacks, each at its plan strengths."""
-    return [c for name in LIBRARY if name not in base_effects for c in parse_candidate(name)]
+    """The library's effects that the baseline lacks, each at its plan strengths, or at its
+    ``plan_uncapped`` ones when the baseline gives it an unbounded strength (UNCAPPED_WITH: on
+    the paper's model twisting_resistance is planned at eta_twist 0, the twist-free contact of
+    PFC's rolling model, and 0.5).
+
+    >>> [(c.name, c.levels) for c in default_candidates({"rolling_resistance": {}}) if c.effect == "twisting_resistance"]
+    [('twisting_resistance', [0.0, 0.5])]
+    >>> [(c.name, c.levels) for c in default_candidates({}) if c.effect == "twisting_resistance"]
+    [('twisting_resistance', [0.25, 0.5])]
+    """
+    out = []
+    for name, (param, _, plan) in LIBRARY.items():
+        if name in base_effects:
+            continue
+        if any(e in base_effects for e in UNCAPPED_WITH.get(name, ())):
+            plan = EFFECTS[name]["diagnosis"]["plan_uncapped"]
+        out += parse_candidate(f"{name}.{param}=" + ",".join(repr(float(v)) for v in plan))
+    return out
 
 
 def model_settings(run):

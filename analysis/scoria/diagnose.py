@@ -931,7 +931,8 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
                 if xl == xlabels:
                     xpts.append((s, xv))
         if neutral[name] is None and len(levels) < 2:
-            raise ScoriaInputError(f"candidate {name}: its curve is fitted to its own runs (it has context) "
+            raise ScoriaInputError(f"candidate {name}: its curve is fitted to its own runs (it has context, "
+                                   f"or the baseline is no point of its axis) "
                                    f"and they are at one level only ({next(iter(levels)):g}): run two or more")
         cands[name] = pts
         xcands[name] = xpts

@@ -152,6 +152,41 @@ def test_context_candidate_fitted_to_its_own_runs(tmp_path):
     assert res.returncode == 2 and "at one level only" in res.stderr
 
 
+def test_twisting_beside_rolling_resistance_is_fitted_to_its_own_runs(tmp_path):
+    """A baseline with rolling resistance has YADE's uncapped twist spring (eta_twist = infinity):
+    eta_twist 0 is not that baseline, so the twisting candidate is unanchored. Synthetic truth:
+    porosity 0.42 + 0.04 eta_twist, the baseline 0.45 (the cap no longer binds); data at eta 0.35.
+    Anchored at (0, 0.45) the curve would run through the wrong point."""
+    rng = np.random.default_rng(11)
+    rolling = {"rolling_resistance": {"mu_r": 0.6}}
+
+    def run(name, seed, eta=None):
+        fx = dict(rolling, **({} if eta is None else {"twisting_resistance": {"eta_twist": eta, "alpha_ktw": 2.0}}))
+        n = 0.45 if eta is None else 0.42 + 0.04 * eta
+        return make_run(tmp_path / "runs", name, seed=seed, params=PARAMS, effects=fx,
+                        values={"porosity": n + rng.normal(0, 0.001)})
+    baseline = [run(f"b{s}", s) for s in (1, 2, 3, 4)]
+    plan = [run(f"t{e:g}-{s}", s, e) for e in (0.25, 0.5) for s in (1, 2, 3, 4)]
+    meas = _meas(tmp_path, [_spec("porosity", 0.42 + 0.04 * 0.35, 0.002)])
+    out = str(tmp_path / "d.json")
+    res = run_scoria("diagnose", meas, "--baseline", *baseline, "--runs", *plan, "--out", out,
+                     "--candidate", "twisting_resistance")
+    assert res.returncode == 0, res.stderr
+    top = json.load(open(out))["candidates"][0]
+    assert top["candidate"] == "twisting_resistance" and top["mode"] == "unanchored" and top["neutral"] is None
+    assert abs(top["strength"] - 0.35) < 3 * top["strength_sigma"] + 0.02
+    # the bare contact has no moment law: eta_twist 0 is its twist, the candidate anchored there
+    bare = [make_run(tmp_path / "bare", f"b{s}", seed=s, params=PARAMS, effects={}, values={"porosity": 0.40})
+            for s in (1, 2)]
+    twist = [make_run(tmp_path / "bare", f"t{e:g}-{s}", seed=s, params=PARAMS,
+                      effects={"twisting_resistance": {"eta_twist": e, "alpha_ktw": 2.0}},
+                      values={"porosity": 0.40 + 0.04 * e}) for e in (0.25, 0.5) for s in (1, 2)]
+    res = run_scoria("diagnose", meas, "--baseline", *bare, "--runs", *twist, "--out", out,
+                     "--candidate", "twisting_resistance")
+    assert res.returncode == 0, res.stderr
+    assert json.load(open(out))["candidates"][0]["neutral"] == 0.0
+
+
 def test_one_diagnosis_across_both_tests_says_which_test_carried_it(tmp_path):
     """Specimen porosity cannot tell cohesion from a lower friction; the repose angle can. With
     both tests in one measurements file the ranking uses both, and the evidence names the test."""

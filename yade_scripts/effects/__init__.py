@@ -6,8 +6,12 @@ which changes the pure-Python SceneSpec. Optional keys: ``choices`` (allowed val
 string switch) and ``omit_default`` (True: a parameter left at its default is not recorded, so
 adding a switch leaves existing runs' ``effects`` unchanged; apply() must default it). Optional
 module attribute DIAGNOSIS {strength: a PARAMS key, absent_at: a number or a dotted params key,
-plan: [two strengths in range]} makes the effect a default candidate of ``scoria diagnose``
-(``listing()``, ``launch.py effects --json``). No registry to edit: files are discovered. Effects are applied in the order listed in
+plan: [two strengths in range], optional uncapped_with: [effect names] with plan_uncapped: [two
+strengths]} makes the effect a default candidate of ``scoria diagnose`` (``listing()``,
+``launch.py effects --json``); ``uncapped_with`` names the effects that, in a baseline without
+this one, give it an unbounded strength (the twisting moment of a moment-law contact is an
+uncapped spring), where it is planned at ``plan_uncapped`` instead (docs/effects_api.md). No
+registry to edit: files are discovered. Effects are applied in the order listed in
 ``params['effects']``.
 
 Example
@@ -60,6 +64,13 @@ def _check_diagnosis(fname, mod):
         raise EffectError(f"effects/{fname}: DIAGNOSIS plan must be two strengths within [{lo}, {hi}]", mod.NAME)
     if not isinstance(diag.get("absent_at"), (int, float, str)):
         raise EffectError(f"effects/{fname}: DIAGNOSIS absent_at must be a number or a dotted params key", mod.NAME)
+    uncapped = diag.get("uncapped_with", [])
+    if not (isinstance(uncapped, list) and all(isinstance(e, str) and e != mod.NAME for e in uncapped)):
+        raise EffectError(f"effects/{fname}: DIAGNOSIS uncapped_with must be a list of other effects' names", mod.NAME)
+    plan = diag.get("plan_uncapped")
+    if uncapped and not (isinstance(plan, list) and len(plan) == 2 and all(lo <= v <= hi for v in plan)):
+        raise EffectError(f"effects/{fname}: DIAGNOSIS plan_uncapped (the plan beside uncapped_with) must be "
+                          f"two strengths within [{lo}, {hi}]", mod.NAME)
 
 
 def listing():

@@ -8,6 +8,18 @@ moment min(etaTwist1 R1, etaTwist2 R2) * Fn. If rolling resistance is not also a
 is set to 0 so that switching on the moment law does not add an (unbounded, elastic) rolling
 moment by the back door.
 
+Without this effect a moment-law contact (rolling_resistance on, the paper's model) still has
+the twist spring ktw (material.alpha_ktw) and NO cap: YADE's etaTwist < 0 is an elastic,
+unbounded twisting moment, so that baseline sits at eta_twist = infinity, not at the absent
+end (0) of this effect's axis. Adding the effect there caps, i.e. weakens, the twisting
+resistance; eta_twist = 0 is the twist-free contact of PFC's rolling-resistance linear model
+(the paper's), which has no twisting moment. Hence DIAGNOSIS ``uncapped_with``: on such a
+baseline ``scoria diagnose`` plans this candidate at ``plan_uncapped`` (0, the twist-free
+contact, and 0.5) and fits it to its own runs (no anchor at the baseline).
+How far the uncapped spring goes (docs/model_error_loop.md "Twisting on the paper's model"):
+on a settled smoke specimen of the paper's model the median contact carries 0.25 min(R1, R2) Fn
+of twist and 20 % carry more than 0.75, above the rolling cap of 0.6.
+
 Parameters
 ----------
 eta_twist : float, -, default 0.5, plausible range 0-1.5
@@ -30,8 +42,10 @@ PARAMS = {
     "alpha_ktw": {"default": 2.0, "range": [0.1, 10.0], "units": "-",
                   "doc": "twisting stiffness ktw = alpha_ktw * ks * R1 * R2"},
 }
-#: scoria diagnose (docs/effects_api.md): eta_twist 0 is no twisting moment
-DIAGNOSIS = {"strength": "eta_twist", "absent_at": 0.0, "plan": [0.25, 0.5]}
+#: scoria diagnose (docs/effects_api.md): eta_twist 0 is no twisting moment; a baseline with
+#: rolling_resistance (the moment law) and without this effect has eta_twist = infinity (above)
+DIAGNOSIS = {"strength": "eta_twist", "absent_at": 0.0, "plan": [0.25, 0.5],
+             "uncapped_with": ["rolling_resistance"], "plan_uncapped": [0.0, 0.5]}
 
 
 def apply(spec, eta_twist, alpha_ktw):
