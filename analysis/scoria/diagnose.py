@@ -583,7 +583,11 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
                  + (" (reaches the edge of the searched range: a bound, not an estimate)"
                     if a["at_edge_95"] else ""))
         head = a["candidate"].split(".", 1)[0]
-        what = ("missing effect" if head in EFFECTS else
+        # an effect the baseline has unbounded (UNCAPPED_WITH: twisting beside rolling resistance)
+        # is no missing effect: its fitted strength caps what the baseline has without limit
+        uncapped = head in EFFECTS and a["neutral"] is None and "@" not in a["candidate"]
+        what = ("a cap on an effect the baseline has unbounded" if uncapped else
+                "missing effect" if head in EFFECTS else
                 "another reading of the measurement" if head == "reading" else "model change")
         out["message"] = (f"{what}: {a['candidate']}{where}"
                           + f" (chi2/dof {chi2_base / J:.3g} -> {a['chi2_per_dof']:.3g}, "
