@@ -17,8 +17,9 @@ resistance; eta_twist = 0 is the twist-free contact of PFC's rolling-resistance 
 baseline ``scoria diagnose`` plans this candidate at ``plan_uncapped`` (0, the twist-free
 contact, and 0.5) and fits it to its own runs (no anchor at the baseline).
 How far the uncapped spring goes (docs/model_error_loop.md "Twisting on the paper's model"):
-on a settled smoke specimen of the paper's model the median contact carries 0.25 min(R1, R2) Fn
-of twist and 20 % carry more than 0.75, above the rolling cap of 0.6.
+on three settled smoke specimens of the paper's model the median contact carries 0.24-0.36
+min(R1, R2) Fn of twist and 17-25 % carry more than 0.75, above the rolling cap of 0.6
+(studies/twist_mobilisation.py).
 
 Parameters
 ----------
