@@ -942,13 +942,22 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
         xcands[name] = xpts
     xbase = [(_extra_vector(row, set(labels))) for row in brows]
     xbase = np.array([v for lab, v in xbase if lab == xlabels]) if xlabels else np.zeros((len(brows), 0))
+    bounds = {n: strength_bounds(of_name[n], neutral[n]) for n in cands}
+    for n in cands:
+        # an effect the baseline has unbounded (UNCAPPED_WITH): past the strongest level the response
+        # must return to the baseline's, at infinity, which a line through the levels does not do, so
+        # the search stops at that level (the paper-gap diagnosis on smoke, results/paper_gap/
+        # twist_free_smoke, had extrapolated noise to eta_twist 0.625 before)
+        if of_name[n].kind == "effect" and not of_name[n].context and neutral[n] is None:
+            lo, hi = bounds[n] or (None, None)
+            top = max(by_level[n])
+            bounds[n] = (lo, top if hi is None else min(hi, top))
     result = diagnose_arrays(meas, sigma, labels, np.array([v[0] for v in bvecs]), cands, neutral,
                              observable_of=names,
                              extra=(xlabels, xbase, xcands) if xlabels and len(xbase) else None,
                              categorical={n for n in cands if of_name[n].kind == "categorical"},
                              replicated={n for n in cands if of_name[n].kind == "reading"},
-                             bounds={n: strength_bounds(of_name[n], neutral[n]) for n in cands},
-                             sigma_dof=bvecs[0][6])
+                             bounds=bounds, sigma_dof=bvecs[0][6])
     for r in result["candidates"]:
         c = of_name[r["candidate"]]
         r.update(key=c.key, param=c.key.split(".", 1)[1] if c.kind == "effect" else c.key,

@@ -176,6 +176,8 @@ def test_twisting_beside_rolling_resistance_is_fitted_to_its_own_runs(tmp_path):
     assert top["candidate"] == "twisting_resistance" and top["mode"] == "unanchored" and top["neutral"] is None
     assert abs(top["strength"] - 0.35) < 3 * top["strength_sigma"] + 0.02
     assert "verdict: match: a cap on an effect the baseline has unbounded: twisting_resistance" in res.stdout
+    # past the strongest level the response returns to the baseline's: no search beyond it
+    assert top["interval_95"][1] <= 0.5 + 1e-12
     # the bare contact has no moment law: eta_twist 0 is its twist, the candidate anchored there
     bare = [make_run(tmp_path / "bare", f"b{s}", seed=s, params=PARAMS, effects={}, values={"porosity": 0.40})
             for s in (1, 2)]
