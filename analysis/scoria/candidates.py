@@ -87,6 +87,16 @@ PARAM_RANGES = {name: {p: tuple(m["range"]) for p, m in EFFECTS[name]["params"].
                 for name in LIBRARY}
 
 
+def is_uncapped(effect, base_effects):
+    """True when a baseline with ``base_effects`` has ``effect`` at an unbounded strength: it lacks
+    the effect but has one of its UNCAPPED_WITH (twisting_resistance beside rolling_resistance).
+
+    >>> is_uncapped("twisting_resistance", {"rolling_resistance": {}}), is_uncapped("twisting_resistance", {})
+    (True, False)
+    """
+    return effect not in base_effects and any(e in base_effects for e in UNCAPPED_WITH.get(effect, ()))
+
+
 def neutral_strength(effect, param, base_effects, base_params):
     """Strength of ``effect.param`` at which the baseline is unchanged: the baseline's own value if
     it has the effect; None (no such strength: the candidate is fitted to its own runs) if the
@@ -100,7 +110,7 @@ def neutral_strength(effect, param, base_effects, base_params):
     """
     if effect in base_effects and param in (base_effects[effect] or {}):
         return float(base_effects[effect][param])
-    if effect not in base_effects and any(e in base_effects for e in UNCAPPED_WITH.get(effect, ())):
+    if is_uncapped(effect, base_effects):
         return None
     neutral = LIBRARY.get(effect, (None, 0.0))[1]
     if isinstance(neutral, str):
@@ -262,7 +272,7 @@ def default_candidates(base_effects):
     for name, (param, _, plan) in LIBRARY.items():
         if name in base_effects:
             continue
-        if any(e in base_effects for e in UNCAPPED_WITH.get(name, ())):
+        if is_uncapped(name, base_effects):
             plan = EFFECTS[name]["diagnosis"]["plan_uncapped"]
         out += parse_candidate(f"{name}.{param}=" + ",".join(repr(float(v)) for v in plan))
     return out

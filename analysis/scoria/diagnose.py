@@ -583,10 +583,9 @@ def diagnose_arrays(meas, sigma, labels, baseline, candidates, neutral, observab
                  + (" (reaches the edge of the searched range: a bound, not an estimate)"
                     if a["at_edge_95"] else ""))
         head = a["candidate"].split(".", 1)[0]
-        # an effect the baseline has unbounded (UNCAPPED_WITH: twisting beside rolling resistance)
-        # is no missing effect: its fitted strength caps what the baseline has without limit
-        uncapped = head in EFFECTS and a["neutral"] is None and "@" not in a["candidate"]
-        what = ("a cap on an effect the baseline has unbounded" if uncapped else
+        # an effect the baseline has unbounded is no missing effect: its fitted strength caps what
+        # the baseline has without limit
+        what = ("a cap on an effect the baseline has unbounded" if _uncapped(a["candidate"], a["neutral"]) else
                 "missing effect" if head in EFFECTS else
                 "another reading of the measurement" if head == "reading" else "model change")
         out["message"] = (f"{what}: {a['candidate']}{where}"
@@ -615,6 +614,13 @@ def _borderline(best):
     levels = best.get("levels") or []      # inside them: never ``beyond_plan``, which lies past them
     return (best.get("mode") != "categorical" and len(levels) >= 2
             and min(levels) <= best["strength"] <= max(levels) and best["p_value"] >= P_BORDERLINE)
+
+
+def _uncapped(name, neutral):
+    """True for the candidate of an effect the baseline has at an unbounded strength
+    (candidates.UNCAPPED_WITH: twisting beside rolling resistance): an effect's own candidate, no
+    context, and no neutral strength (a context candidate has none either, but has '@')."""
+    return name.split(".", 1)[0] in EFFECTS and "@" not in name and neutral is None
 
 
 def _separating(a, b, labels, sigma, extra, neutral):
@@ -948,7 +954,7 @@ def diagnose_runs(observables, baseline_runs, plan_runs, candidates=None):
         # must return to the baseline's, at infinity, which a line through the levels does not do, so
         # the search stops at that level (the paper-gap diagnosis on smoke, results/paper_gap/
         # twist_free_smoke, had extrapolated noise to eta_twist 0.625 before)
-        if of_name[n].kind == "effect" and not of_name[n].context and neutral[n] is None:
+        if _uncapped(n, neutral[n]):
             lo, hi = bounds[n] or (None, None)
             top = max(by_level[n])
             bounds[n] = (lo, top if hi is None else min(hi, top))
