@@ -38,7 +38,7 @@ def main(argv=None):
     ap.add_argument("--variants", nargs="+", help="jN[+option=value...] (default j1 j2)")
     a = ap.parse_args(argv)
     variants = a.variants or [f"j{t}" for t in (a.threads or [1, 2])]
-    bad = [v for v in variants if not re.fullmatch(r"j[1-9][0-9]*(\+[A-Za-z_.]+=[-+.0-9e]+)*", v)]
+    bad = [v for v in variants if not re.fullmatch(r"j[1-9][0-9]*(\+[A-Za-z_][A-Za-z0-9_.]*=[-+.0-9e]+)*", v)]
     if bad or len(set(variants)) != len(variants):
         print(f"error: --variants: {bad[0] if bad else 'a variant twice'!r} (jN[+option=value...])",
               file=sys.stderr)

@@ -2,7 +2,7 @@
 
 Run (headless; -jN sets YADE's OpenMP threads):
     yade -jN -n -x yade_scripts/profile_checkpoint.py RUN_DIR N_STEPS OUT.json [verlet=V] [cloud_window=K]
-        [collider.ATTR=VALUE ...]
+        [collider.ATTR=VALUE ...] [ig2.ATTR=VALUE ...]
 
 verlet=V (optional; a bare number means the same): the collider's verletDist for the timed steps
 (m; negative: a fraction of the smallest radius, YADE's convention), to measure what the potential
@@ -11,6 +11,9 @@ scene/cloud_window.py, checked every K steps, installed on the loaded scene (gra
 cloud's rigid fall are hidden), whatever the run's own params say. collider.ATTR=VALUE: an
 attribute of the InsertionSortCollider for the timed steps (e.g. collider.targetInterv=-1, the
 same sweep distance for every grain; YADE's default 100 shrinks the sweep of slow grains).
+ig2.ATTR=VALUE: an attribute set on each geometry functor of the InteractionLoop that has it (e.g.
+ig2.updateRotations=0: no precomputed relative rotations, which the incremental moment law does
+not read).
 
 Loads RUN_DIR/.checkpoint (scene.yade.gz, state.json, params.yaml: a specimen killed or still
 running), puts back the Python engines of the stage it was in (scene/protocol.py; a loaded scene
@@ -30,7 +33,7 @@ import yaml  # noqa: E402
 
 
 USAGE = ("usage: yade -jN -n -x profile_checkpoint.py RUN_DIR N_STEPS OUT.json [verlet=V] [cloud_window=K] "
-         "[collider.ATTR=VALUE ...]")
+         "[collider.ATTR=VALUE ...] [ig2.ATTR=VALUE ...]")
 
 
 def _options(args):
@@ -43,9 +46,9 @@ def _options(args):
                 opts["verlet"] = float(value)
             except ValueError:
                 raise ValueError(f"verlet: a number (m, or negative: a fraction of Rmin), got {value!r}") from None
-        elif key.startswith("collider."):
+        elif key.startswith(("collider.", "ig2.")):
             try:
-                opts.setdefault("collider", {})[key.split(".", 1)[1]] = float(value)
+                opts.setdefault(key.split(".", 1)[0], {})[key.split(".", 1)[1]] = float(value)
             except ValueError:
                 raise ValueError(f"{key}: a number, got {value!r}") from None
         elif key == "cloud_window":
@@ -107,6 +110,13 @@ def main():
                 if not hasattr(e, attr):
                     raise SystemExit(f"error: InsertionSortCollider has no attribute {attr!r}")
                 setattr(e, attr, type(getattr(e, attr))(value))
+        if type(e).__name__ == "InteractionLoop":
+            for attr, value in opts.get("ig2", {}).items():
+                having = [f for f in e.geomDispatcher.functors if hasattr(f, attr)]
+                if not having:
+                    raise SystemExit(f"error: no geometry functor has an attribute {attr!r}")
+                for f in having:         # e.g. the sphere-sphere functor only
+                    setattr(f, attr, type(getattr(f, attr))(value))
     O.run(10, True)                 # the collider's first sort and any lazy setup: not timed
     O.timingEnabled = True
     timing.reset()
