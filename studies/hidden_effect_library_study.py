@@ -65,6 +65,9 @@ CANDIDATES = ["clumps", "cohesion", "twisting_resistance", "wall_friction.mu_w=0
 CASES = {
     "cohesion": ("cohesion.strength=10000", "cohesion"),
     "twisting_resistance": ("twisting_resistance.eta_twist=0.75", "twisting_resistance"),
+    # on the paper's model the twist spring is uncapped (the axis' far end), so 0.75 above only
+    # caps it, within seed scatter; the twist-free contact (PFC's) is the change that moves data
+    "twisting_removed": ("twisting_resistance.eta_twist=0", "twisting_resistance"),
     "wall_friction": ("wall_friction.mu_w=0.5", "wall_friction"),
     "clumps": ("clumps.sphericity=0.86", "clumps"),
     "rolling_resistance_weaker": ("rolling_resistance.mu_r=0.3", "rolling_resistance"),
