@@ -256,6 +256,7 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
     end on the same criterion with the same settings. While unloading, the side walls are
     frictionless for the first numerics.unload_release_steps of each halving. s > 1 with
     unload_steps = 0 stops after the deposit (measured biased: +6 % coordination, docs/specimen.md).
+    With numerics.scaled_deposit_handover a scaled deposit ends on the handover rule too.
 
     The final stage ends on the criterion with the all-grain kinetic-energy ratio allowed
     numerics.final_rattler_ke_factor x its maximum (the skeleton's, grains with >= 2 contacts,
@@ -279,7 +280,9 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
         if fill:
             print(f"[{label}] preparation {params['preparation']['method']}: {fill}", flush=True)
         deposit_params = params
-        if s <= 1.0:
+        # numerics.scaled_deposit_handover: a scaled deposit ends on the same rule (a device: its
+        # fines then settle in the unloading and the final stage, whose quench is for them)
+        if s <= 1.0 or params["numerics"]["scaled_deposit_handover"]:
             # Unscaled: the deposit is already at the real density, where caged fines bounce for
             # ~3e5 steps and their impacts keep the unbalanced force at 0.02-0.08 (the reason for
             # the final stage). Hand over to the final stage once the skeleton is at rest: its

@@ -1,0 +1,56 @@
+"""numerics.scaled_deposit_handover: a scaled smoke deposit ends on the unscaled runs' handover rule
+(the skeleton at rest, contactless fines still falling) and then unloads and settles as usual.
+
+The device and the plain run start from the same cloud and follow the same trajectory until the
+looser rule first holds, so the device's deposit ends earlier. Margin measured on this box (seeds
+1-4, session 26): the plain deposit took 1,600-4,400 steps more (11,800-14,000 against
+9,000-11,800), i.e. 8-22 of its 200-step checks; the test asks only for fewer steps.
+"""
+import os
+
+import pytest
+import yaml
+
+from conftest import launch, need_yade
+
+pytestmark = [pytest.mark.yade]
+
+SMALL_SMOKE = ["--sample", "sample1", "--profile", "smoke", "--seed", "2",
+               "--set", "specimen.box_side=0.05", "--set", "specimen.target_height=0.05"]
+
+
+def _meta(folder):
+    with open(os.path.join(folder, "meta.yaml")) as fh:
+        return yaml.safe_load(fh)
+
+
+@pytest.fixture(scope="module")
+def pair(tmp_path_factory):
+    need_yade()
+    base = tmp_path_factory.mktemp("handover")
+    runs = {}
+    for name, extra in (("plain", []), ("device", ["--set", "numerics.scaled_deposit_handover=true"])):
+        out = str(base / name)
+        res = launch("specimen", *SMALL_SMOKE, *extra, "--out", out)
+        assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+        runs[name] = _meta(out)
+    return runs
+
+
+def test_device_ends_the_deposit_on_the_skeleton_rule_and_earlier(pair):
+    plain, device = pair["plain"]["deposit_equilibrium"], pair["device"]["deposit_equilibrium"]
+    assert plain["skeleton_kinetic_energy_ratio_max"] is None
+    assert device["skeleton_kinetic_energy_ratio_max"] == plain["kinetic_energy_ratio_max"]
+    assert device["kinetic_energy_ratio_max"] == 100 * plain["kinetic_energy_ratio_max"]
+    assert device["unbalanced_force_max"] == 10 * plain["unbalanced_force_max"]
+    assert plain["met"] and device["met"]
+    assert device["step"] < plain["step"]
+
+
+def test_device_still_unloads_and_meets_the_full_criterion_at_the_end(pair):
+    for name, meta in pair.items():
+        eq = meta["equilibrium"]     # smoke's final stage: the plain criterion, no factor
+        assert eq["met"] is True and eq["kinetic_energy_ratio"] < eq["kinetic_energy_ratio_max"] == 1e-5, name
+        assert "specimen unload" in meta["performance"]["stages"], name
+    assert pair["device"]["params"]["numerics"]["scaled_deposit_handover"] is True
+    assert pair["plain"]["n_spheres"] == pair["device"]["n_spheres"]
