@@ -15,11 +15,15 @@ Exit 2 with one line when a scene file is missing. Pure function testable withou
 >>> s["share_by_contacts"]["0"], s["share_by_contacts"][">=2"], s["top_share"]["1"]
 (0.9, 0.02, 0.9)
 """
-import json
 import os
 import sys
 
 import numpy as np
+
+# under `yade -x` __file__ is yade's own launcher and sys.argv[0] the script; imported, __file__
+sys.path[:0] = [os.path.dirname(os.path.abspath(p)) for p in (sys.argv[0], __file__)]
+
+from scene_files import each_scene  # noqa: E402
 
 TOPS = (1, 10, 100, 1000)
 
@@ -58,16 +62,10 @@ def scene_grains():
 
 
 def main(paths):
-    missing = [p for p in paths if not os.path.isfile(p)]
-    if not paths or missing:
-        print(f"deposit_energy: {missing[0] if missing else 'give SCENE.yade.gz'}: no such scene file",
-              file=sys.stderr)
-        sys.exit(2)
-    from yade import O
-    for path in paths:
-        O.load(path)
+    def measure():
         energy, contacts, top = scene_grains()
-        print(json.dumps({"scene": path, "step": int(O.iter), **summary(energy, contacts), "most_energetic": top}))
+        return {**summary(energy, contacts), "most_energetic": top}
+    each_scene("deposit_energy", paths, measure)
 
 
 if __name__ == "__main__":

@@ -21,11 +21,15 @@ without YADE:
 >>> summary([0.1, 0.2, 0.3, 1.0], [0.5, 0.6, 0.6, 0.6], levels=(0.25, 0.75))["twist_above"]
 {'0.25': 0.5, '0.75': 0.25}
 """
-import json
 import os
 import sys
 
 import numpy as np
+
+# under `yade -x` __file__ is yade's own launcher and sys.argv[0] the script; imported, __file__
+sys.path[:0] = [os.path.dirname(os.path.abspath(p)) for p in (sys.argv[0], __file__)]
+
+from scene_files import each_scene  # noqa: E402
 
 PERCENTILES = (50, 90, 99, 100)
 LEVELS = (0.1, 0.25, 0.5, 0.75)
@@ -59,15 +63,7 @@ def scene_moments():
 
 
 def main(paths):
-    missing = [p for p in paths if not os.path.isfile(p)]
-    if not paths or missing:
-        print(f"twist_mobilisation: {missing[0] if missing else 'give SCENE.yade.gz'}: no such scene file",
-              file=sys.stderr)
-        sys.exit(2)
-    from yade import O
-    for path in paths:
-        O.load(path)
-        print(json.dumps({"scene": path, **summary(*scene_moments())}))
+    each_scene("twist_mobilisation", paths, lambda: summary(*scene_moments()))
 
 
 if __name__ == "__main__":

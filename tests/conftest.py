@@ -46,6 +46,13 @@ def run_yade_probe(folder, header, probe, timeout=300):
     return json.loads(line[0][len("PROBE_JSON "):])
 
 
+def read_meta(folder):
+    """A run folder's meta.yaml as a dict."""
+    import yaml
+    with open(os.path.join(folder, "meta.yaml")) as fh:
+        return yaml.safe_load(fh)
+
+
 def need_yade():
     if shutil.which("yade") is None:
         pytest.skip("yade is not on PATH (./run_all.sh setup installs it)")

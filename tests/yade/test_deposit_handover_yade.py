@@ -6,22 +6,15 @@ looser rule first holds, so the device's deposit ends earlier. Margin measured o
 1-4, session 26): the plain deposit took 1,600-4,400 steps more (11,800-14,000 against
 9,000-11,800), i.e. 8-22 of its 200-step checks; the test asks only for fewer steps.
 """
-import os
 
 import pytest
-import yaml
 
-from conftest import launch, need_yade
+from conftest import launch, need_yade, read_meta
 
 pytestmark = [pytest.mark.yade]
 
 SMALL_SMOKE = ["--sample", "sample1", "--profile", "smoke", "--seed", "2",
                "--set", "specimen.box_side=0.05", "--set", "specimen.target_height=0.05"]
-
-
-def _meta(folder):
-    with open(os.path.join(folder, "meta.yaml")) as fh:
-        return yaml.safe_load(fh)
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +26,7 @@ def pair(tmp_path_factory):
         out = str(base / name)
         res = launch("specimen", *SMALL_SMOKE, *extra, "--out", out)
         assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
-        runs[name] = _meta(out)
+        runs[name] = read_meta(out)
     return runs
 
 

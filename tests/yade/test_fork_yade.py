@@ -12,19 +12,13 @@ import subprocess
 import sys
 
 import pytest
-import yaml
 
-from conftest import ROOT, launch, need_yade
+from conftest import ROOT, launch, need_yade, read_meta
 
 pytestmark = [pytest.mark.yade]
 
 SMOKE = ["--sample", "sample1", "--profile", "smoke", "--set", "run.checkpoint_interval_s=60",
          "--set", "specimen.box_side=0.05", "--set", "specimen.target_height=0.05"]
-
-
-def _meta(folder):
-    with open(os.path.join(folder, "meta.yaml")) as fh:
-        return yaml.safe_load(fh)
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +42,7 @@ def test_fork_shares_the_deposit_and_applies_the_change(source, tmp_path):
     res = launch("specimen", *SMOKE, "--set", "numerics.final_damping=0.5", "--fork", source, "--out", out)
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
     assert "fork of" in res.stderr and "numerics.final_damping 0.7 -> 0.5" in res.stderr
-    src, fork = _meta(source), _meta(out)
+    src, fork = read_meta(source), read_meta(out)
     assert fork["forked_from"]["run"] == os.path.abspath(source)
     assert fork["forked_from"]["changes"] == {"numerics.final_damping": [0.7, 0.5]}
     ts_src, ts_fork = src["time_saving"], fork["time_saving"]
