@@ -46,6 +46,27 @@ def run_yade_probe(folder, header, probe, timeout=300):
     return json.loads(line[0][len("PROBE_JSON "):])
 
 
+def kill_after_first_checkpoint(args, out, wait=0.5):
+    """Start ``args`` (a checkpointed run into ``out``), SIGKILL its process group ``wait`` s after
+    its first checkpoint appears; asserts that it did appear and that nothing was exported yet."""
+    import signal
+    import time
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True, cwd=ROOT)
+    scene_file = os.path.join(str(out), ".checkpoint", "scene.yade.gz")
+    t0 = time.time()
+    try:
+        while not os.path.exists(scene_file) and time.time() - t0 < 120 and proc.poll() is None:
+            time.sleep(0.2)
+        assert os.path.exists(scene_file), "no checkpoint written"
+        time.sleep(wait)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert not os.path.exists(os.path.join(str(out), "meta.yaml")), "killed before the export"
+
+
 def read_meta(folder):
     """A run folder's meta.yaml as a dict."""
     import yaml

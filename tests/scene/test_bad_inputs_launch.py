@@ -197,15 +197,17 @@ def test_previous_run_folder_of_the_same_command_is_accepted_and_user_files_kept
     assert tree_hash(tree) == before
 
 
-@pytest.mark.parametrize("content", ["checkpoint", "bare_checkpoint", "empty", "absent"])
+@pytest.mark.parametrize("content", ["checkpoint", "other_params", "bare_checkpoint", "empty", "absent"])
 def test_killed_run_empty_and_new_folders_are_accepted(env, content):
     tree, run = env
     out = tree / "deep" / "run2" if content == "absent" else tree / "run2"
     if content != "absent":
         out.mkdir()
-    if content == "checkpoint":
-        (out / ".checkpoint").mkdir()
-        (out / ".checkpoint" / "params.yaml").write_text("command: specimen\nseed: 1\n")
+    if content in ("checkpoint", "other_params"):
+        # other_params: a run restarted with other params keeps its old checkpoint aside
+        kept = out / (".checkpoint" if content == "checkpoint" else ".checkpoint.other-params")
+        kept.mkdir()
+        (kept / "params.yaml").write_text("command: specimen\nseed: 1\n")
     if content == "bare_checkpoint":
         (out / ".checkpoint").mkdir()
     before = tree_hash(tree)

@@ -5,11 +5,16 @@ The device and the plain run start from the same cloud and follow the same traje
 looser rule first holds, so the device's deposit ends earlier. Margin measured on this box (seeds
 1-4, session 26): the plain deposit took 1,600-4,400 steps more (11,800-14,000 against
 9,000-11,800), i.e. 8-22 of its 200-step checks; the test asks only for fewer steps.
+
+A killed run resumes with the device switched on (a key a resume may change); with any other
+change it starts afresh and keeps the old checkpoint aside (scene/checkpoint.py).
 """
+
+import subprocess
 
 import pytest
 
-from conftest import launch, need_yade, read_meta
+from conftest import LAUNCH, ROOT, SYSTEM_PYTHON, kill_after_first_checkpoint, launch, need_yade, read_meta
 
 pytestmark = [pytest.mark.yade]
 
@@ -47,3 +52,39 @@ def test_device_still_unloads_and_meets_the_full_criterion_at_the_end(pair):
         assert "specimen unload" in meta["performance"]["stages"], name
     assert pair["device"]["params"]["numerics"]["scaled_deposit_handover"] is True
     assert pair["plain"]["n_spheres"] == pair["device"]["n_spheres"]
+
+
+def _checkpointed(out):
+    return [SYSTEM_PYTHON, LAUNCH, "specimen", *SMALL_SMOKE, "--out", str(out),
+            "--set", "run.checkpoint_interval_s=1.0", "--set", "density_scaling=30"]
+
+
+def test_a_killed_deposit_resumes_with_the_device_switched_on(tmp_path):
+    """The device key is one a resumed run may change (checkpoint.RESUME_KEYS): a long build can
+    take it up from its checkpoint instead of starting afresh."""
+    need_yade()
+    out = tmp_path / "switch"
+    kill_after_first_checkpoint(_checkpointed(out), out)
+    res = subprocess.run(_checkpointed(out) + ["--set", "numerics.scaled_deposit_handover=true"],
+                         capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    assert "resuming from checkpoint" in res.stdout
+    assert "changed: numerics.scaled_deposit_handover False -> True" in res.stdout
+    assert not (out / ".checkpoint.other-params").exists()
+    assert read_meta(out)["params"]["numerics"]["scaled_deposit_handover"] is True
+
+
+def test_other_params_start_afresh_and_keep_the_old_checkpoint(tmp_path):
+    need_yade()
+    out = tmp_path / "other"
+    kill_after_first_checkpoint(_checkpointed(out), out)
+    with open(out / ".checkpoint" / "state.json") as fh:
+        killed = fh.read()
+    res = subprocess.run(_checkpointed(out) + ["--set", "numerics.damping=0.3"],
+                         capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    assert "resuming from checkpoint" not in res.stdout
+    assert "made with other params (numerics.damping 0.2 -> 0.3): starting afresh" in res.stdout
+    kept = out / ".checkpoint.other-params"
+    assert (kept / "scene.yade.gz").is_file() and (kept / "state.json").read_text() == killed
+    assert read_meta(out)["params"]["numerics"]["damping"] == 0.3

@@ -5,15 +5,13 @@ built once per session by the ``smoke_specimen`` fixture (tests/conftest.py).
 """
 import json
 import os
-import signal
 import subprocess
-import time
 import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
 
-from conftest import LAUNCH, ROOT, SYSTEM_PYTHON, YADE_SCRIPTS, launch, need_yade
+from conftest import LAUNCH, ROOT, SYSTEM_PYTHON, YADE_SCRIPTS, kill_after_first_checkpoint, launch, need_yade
 from scene import gsd, packing
 
 pytestmark = pytest.mark.yade
@@ -208,20 +206,7 @@ def test_checkpoint_resume_after_kill(tmp_path):
     args = [SYSTEM_PYTHON, LAUNCH, "specimen", "--sample", "sample2", "--profile", "smoke",
             "--out", str(out), *TINY, "--set", "run.checkpoint_interval_s=1.0",
             "--set", "density_scaling=30", "--set", "run.progress_interval_s=1.0"]
-    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True, cwd=ROOT)
-    scene_file = out / ".checkpoint" / "scene.yade.gz"
-    t0 = time.time()
-    try:
-        while not scene_file.exists() and time.time() - t0 < 120 and proc.poll() is None:
-            time.sleep(0.2)
-        assert scene_file.exists(), "no checkpoint written"
-        time.sleep(0.5)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-    assert not (out / "meta.yaml").exists(), "killed before the export"
+    kill_after_first_checkpoint(args, out)
     res = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=ROOT)
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
     assert "resuming from checkpoint" in res.stdout

@@ -2,8 +2,11 @@
 
 Definition: with ``run.checkpoint_interval_s`` > 0 the run keeps DIR/.checkpoint/ holding
 params.yaml (the resolved params), scene.yade.gz (O.save) and state.json (the script's state).
-Running the same command again (same resolved params) O.loads the scene and continues; other
-params discard the checkpoint (it is this command's own file). The export removes the checkpoint
+Running the same command again (same resolved params) O.loads the scene and continues, also when
+the params differ only in RESUME_KEYS (what is read when a stage ends, and the run's bookkeeping;
+the changes are printed and the checkpoint's params.yaml updated). Other params start afresh and
+keep the old checkpoint as DIR/.checkpoint.other-params/ (replacing an older one there), so that
+a mistyped --set cannot throw away a build of many hours. The export removes the checkpoint
 once the new export is complete (scene/export.py); an interrupted run (Ctrl-C, kill) keeps the last
 one. DIR itself was checked before any work (scene/outdir.py: a new or empty folder or a run
 folder of the same command). Inside yade, but for the fork's checks and seeding (pure Python).
@@ -28,6 +31,7 @@ import time
 import yaml
 
 from . import params as P
+from .outdir import OTHER_PARAMS
 
 
 #: the checkpoint taken when the final stage begins, the start of forks (kept after the export)
@@ -36,6 +40,28 @@ STAGE_FINAL = ".stage_final"
 #: final stage on (its time step, damping, rattler quench and stopping rule, the run's bookkeeping)
 FORK_KEYS = ("numerics.final_dt_safety", "numerics.final_damping", "numerics.rattler_quench_every",
              "numerics.final_rattler_ke_factor", "equilibrium.", "run.")
+
+
+#: what a resumed run may change: the scaled deposit's stopping rule (read at each check, so it
+#: acts from the next one) and the run's bookkeeping; the stage a run is in is in its state
+RESUME_KEYS = ("numerics.scaled_deposit_handover", "run.")
+
+
+def resume_changes(old, new):
+    """(changes, resumable): {dotted key: (checkpoint's value, now)} of a checkpoint made with
+    ``old`` params resumed with ``new``, and whether every change is one of RESUME_KEYS. A key
+    absent from an older checkpoint (a default added since) counts as changed.
+
+    >>> resume_changes({"run": {"seed": 1}}, {"run": {"seed": 1}})
+    ({}, True)
+    >>> resume_changes({"numerics": {"damping": 0.2}}, {"numerics": {"damping": 0.2, "scaled_deposit_handover": True}})
+    ({'numerics.scaled_deposit_handover': (None, True)}, True)
+    >>> resume_changes({"numerics": {"damping": 0.2}}, {"numerics": {"damping": 0.3}})[1]
+    False
+    """
+    changes = P.changed_keys(old, new) if isinstance(old, dict) else {"(unreadable params.yaml)": (old, None)}
+    return changes, all(any(k == r or (r.endswith(".") and k.startswith(r)) for r in RESUME_KEYS)
+                        for k in changes)
 
 
 class ForkError(P.ParamsError):
@@ -157,17 +183,29 @@ def resume_or_build(params, out_dir, build, label):
     use = params["run"]["checkpoint_interval_s"] > 0
     state = None
     if use and os.path.isfile(os.path.join(ckpt, "params.yaml")):
-        with open(os.path.join(ckpt, "params.yaml")) as fh:
-            same = yaml.safe_load(fh) == P.to_plain(params)
-        if same:
+        try:
+            with open(os.path.join(ckpt, "params.yaml")) as fh:
+                old = yaml.safe_load(fh)
+        except (OSError, yaml.YAMLError):
+            old = None
+        changes, resumable = resume_changes(old, P.to_plain(params))
+        said = ", ".join(f"{k} {a!r} -> {b!r}" for k, (a, b) in list(changes.items())[:8])
+        if resumable:
             state = load_checkpoint(ckpt)
             if state is not None:
                 state["resumed_at_step"] = int(O.iter)
+                if changes:
+                    P.dump(params, os.path.join(ckpt, "params.yaml"))
+                    state.setdefault("resumed_with_changes", []).append(
+                        {"step": int(O.iter), "changes": {k: [a, b] for k, (a, b) in changes.items()}})
                 print(f"[{label}] resuming from checkpoint {ckpt} at step {O.iter}, "
-                      f"t = {O.time:.4g} s", flush=True)
+                      f"t = {O.time:.4g} s" + (f"; changed: {said}" if changes else ""), flush=True)
         else:
-            print(f"[{label}] {ckpt} was made with other params: starting afresh", flush=True)
-            shutil.rmtree(ckpt)
+            kept = os.path.join(out_dir, OTHER_PARAMS)
+            shutil.rmtree(kept, ignore_errors=True)
+            os.rename(ckpt, kept)
+            print(f"[{label}] {ckpt} was made with other params ({said}{' ...' if len(changes) > 8 else ''}): "
+                  f"starting afresh; that checkpoint is kept as {kept}", flush=True)
     if state is None:
         state = build()
         state["build_time"] = time.time() - t0

@@ -7,7 +7,8 @@ the run folder ``runs/<table>/<description>/`` of a yade-batch row) must be
 * an empty folder, or
 * a previous run folder of the SAME command: ``meta.yaml`` whose ``kind`` is the command (a
   complete export), ``.checkpoint/params.yaml`` whose ``command`` is the command (a killed run), or
-  ``.export.part/meta.yaml`` of that kind (an export that was interrupted half-way); a folder
+  ``.export.part/meta.yaml`` of that kind (an export that was interrupted half-way), or
+  ``.checkpoint.other-params/params.yaml`` of that command (a checkpoint kept aside); a folder
   holding nothing but ``.checkpoint`` / ``.export.part`` (a run killed before it wrote either
   file) counts as one too.
 
@@ -47,6 +48,7 @@ OWN_FILES = ("spheres.txt", "contacts.csv", "wall_contacts.csv", "members.csv", 
              VTK_SPHERES, VTK_INTERACTIONS, "heap.png", "meta.yaml")
 CHECKPOINT = ".checkpoint"      # a running/killed run's checkpoint (scene/checkpoint.py)
 STAGING = ".export.part"        # the export being written (scene/export.py)
+OTHER_PARAMS = ".checkpoint.other-params"   # a checkpoint of other params, kept when a run restarted
 
 
 class OutDirError(ParamsError):
@@ -65,11 +67,13 @@ def _yaml_field(path, key):
 def owner(folder):
     """The command whose run folder ``folder`` is ('specimen', 'repose', ...), or None.
 
-    Read from meta.yaml ``kind`` (an export), .checkpoint/params.yaml ``command`` (a killed run)
-    or .export.part/meta.yaml ``kind`` (an interrupted export), in this order.
+    Read from meta.yaml ``kind`` (an export), .checkpoint/params.yaml ``command`` (a killed run),
+    .export.part/meta.yaml ``kind`` (an interrupted export) or .checkpoint.other-params/params.yaml
+    ``command`` (a run restarted with other params, killed before its new checkpoint), in this order.
     """
     for rel, key in (("meta.yaml", "kind"), (os.path.join(CHECKPOINT, "params.yaml"), "command"),
-                     (os.path.join(STAGING, "meta.yaml"), "kind")):
+                     (os.path.join(STAGING, "meta.yaml"), "kind"),
+                     (os.path.join(OTHER_PARAMS, "params.yaml"), "command")):
         value = _yaml_field(os.path.join(folder, rel), key)
         if isinstance(value, str) and value:
             return value
