@@ -1,10 +1,12 @@
-"""numerics.scaled_deposit_handover: a scaled smoke deposit ends on the unscaled runs' handover rule
-(the skeleton at rest, contactless fines still falling) and then unloads and settles as usual.
+"""numerics.scaled_deposit_handover: once a scaled smoke deposit meets the unscaled runs' handover
+rule (the skeleton at rest, contactless fines still flying) the rattler quench goes on at the
+deposit's density until the plain criterion holds; then the run unloads and settles as usual.
 
 The device and the plain run start from the same cloud and follow the same trajectory until the
-looser rule first holds, so the device's deposit ends earlier. Margin measured on this box (seeds
-1-4, session 26): the plain deposit took 1,600-4,400 steps more (11,800-14,000 against
-9,000-11,800), i.e. 8-22 of its 200-step checks; the test asks only for fewer steps.
+looser rule first holds, so the handover comes no later than the plain deposit's end. Measured on
+this box (seeds 1-4, session 26): handover at 9,000-11,800 steps, the device's deposit ending at
+11,200-13,800 against the plain 11,800-14,000 (this small box has no long tail; quick and paper
+do).
 
 A killed run resumes with the device switched on (a key a resume may change); with any other
 change it starts afresh and keeps the old checkpoint aside (scene/checkpoint.py).
@@ -35,14 +37,18 @@ def pair(tmp_path_factory):
     return runs
 
 
-def test_device_ends_the_deposit_on_the_skeleton_rule_and_earlier(pair):
-    plain, device = pair["plain"]["deposit_equilibrium"], pair["device"]["deposit_equilibrium"]
-    assert plain["skeleton_kinetic_energy_ratio_max"] is None
-    assert device["skeleton_kinetic_energy_ratio_max"] == plain["kinetic_energy_ratio_max"]
-    assert device["kinetic_energy_ratio_max"] == 100 * plain["kinetic_energy_ratio_max"]
-    assert device["unbalanced_force_max"] == 10 * plain["unbalanced_force_max"]
-    assert plain["met"] and device["met"]
-    assert device["step"] < plain["step"]
+def test_device_quenches_from_the_skeleton_rule_to_the_plain_criterion(pair):
+    plain, device = pair["plain"], pair["device"]
+    handover = device["deposit_handover"]
+    assert "deposit_handover" not in plain
+    assert handover["skeleton_kinetic_energy_ratio_max"] == plain["deposit_equilibrium"]["kinetic_energy_ratio_max"]
+    assert handover["kinetic_energy_ratio_max"] == 100 * plain["deposit_equilibrium"]["kinetic_energy_ratio_max"]
+    assert handover["unbalanced_force_max"] == 10 * plain["deposit_equilibrium"]["unbalanced_force_max"]
+    # the deposit itself ends on the plain criterion in both
+    assert device["deposit_equilibrium"]["criterion"] == plain["deposit_equilibrium"]["criterion"]
+    assert handover["met"] and device["deposit_equilibrium"]["met"] and plain["deposit_equilibrium"]["met"]
+    assert handover["step"] <= plain["deposit_equilibrium"]["step"]
+    assert handover["step"] <= device["deposit_equilibrium"]["step"]
 
 
 def test_device_still_unloads_and_meets_the_full_criterion_at_the_end(pair):
