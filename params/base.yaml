@@ -58,10 +58,6 @@ numerics:
   handover_uf_factor: 10.0
   handover_ke_factor: 100.0
   handover_skeleton_ke_factor: 1.0
-  # time-saving device under validation (off): true = once a scaled run's (s > 1) deposit meets
-  # the same handover rule, the rattler quench goes on until the deposit's criterion holds. At
-  # paper scale 96 % of the deposit's late kinetic energy is in caged fines (docs/specimen.md)
-  scaled_deposit_handover: false
   # deposit device (scene/cloud_window.py): > 0 = every this many steps, cloud grains far above
   # the pile are kept from seeing each other (collider masks; they fall in rigid translation, so
   # those pairs never touch and only cost time); 0 = off

@@ -92,8 +92,6 @@ def export_specimen(params, spec, state, eq, out_dir):
                                steps_after_deposit=int(O.iter) - state["deposit_steps"],
                                cloud_window=state.get("cloud_window"))
     meta["deposit_equilibrium"] = state["deposit_equilibrium"]
-    if "deposit_handover" in state:  # numerics.scaled_deposit_handover: where the quench began
-        meta["deposit_handover"] = state["deposit_handover"]
     if "forked_from" in state:      # launch.py specimen --fork (scene/checkpoint.py)
         meta["forked_from"] = state["forked_from"]
     meta["height_rule"] = (f"top = {sp['top_percentile']:g}th percentile of the highest z+r in "

@@ -3,8 +3,8 @@
 Definition: with ``run.checkpoint_interval_s`` > 0 the run keeps DIR/.checkpoint/ holding
 params.yaml (the resolved params), scene.yade.gz (O.save) and state.json (the script's state).
 Running the same command again (same resolved params) O.loads the scene and continues, also when
-the params differ only in RESUME_KEYS (what is read when a stage ends, and the run's bookkeeping;
-the changes are printed and the checkpoint's params.yaml updated). Other params start afresh and
+the params differ only in RESUME_KEYS (the run's bookkeeping; the changes are printed and the
+checkpoint's params.yaml updated). Other params start afresh and
 keep the old checkpoint as DIR/.checkpoint.other-params/ (replacing an older one there), so that
 a mistyped --set cannot throw away a build of many hours. The export removes the checkpoint
 once the new export is complete (scene/export.py); an interrupted run (Ctrl-C, kill) keeps the last
@@ -42,9 +42,9 @@ FORK_KEYS = ("numerics.final_dt_safety", "numerics.final_damping", "numerics.rat
              "numerics.final_rattler_ke_factor", "equilibrium.", "run.")
 
 
-#: what a resumed run may change: the scaled deposit's stopping rule (read at each check, so it
-#: acts from the next one) and the run's bookkeeping; the stage a run is in is in its state
-RESUME_KEYS = ("numerics.scaled_deposit_handover", "run.")
+#: what a resumed run may change: the run's bookkeeping (checkpoint and progress intervals,
+#: snapshots); the stage a run is in is in its state
+RESUME_KEYS = ("run.",)
 
 
 def resume_changes(old, new):
@@ -54,8 +54,8 @@ def resume_changes(old, new):
 
     >>> resume_changes({"run": {"seed": 1}}, {"run": {"seed": 1}})
     ({}, True)
-    >>> resume_changes({"numerics": {"damping": 0.2}}, {"numerics": {"damping": 0.2, "scaled_deposit_handover": True}})
-    ({'numerics.scaled_deposit_handover': (None, True)}, True)
+    >>> resume_changes({"run": {"progress_interval_s": 5.0}}, {"run": {"progress_interval_s": 1.0}})
+    ({'run.progress_interval_s': (5.0, 1.0)}, True)
     >>> resume_changes({"numerics": {"damping": 0.2}}, {"numerics": {"damping": 0.3}})[1]
     False
     """

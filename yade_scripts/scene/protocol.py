@@ -145,33 +145,13 @@ def set_wall_friction(mu_wall, mu_f, keep=()):
                 i.phys.shearForce = Vector3(0.0, 0.0, 0.0)
 
 
-def _gravity():
-    """The NewtonIntegrator's gravity vector."""
-    from yade.wrapper import NewtonIntegrator
-    return next(e.gravity for e in O.engines if isinstance(e, NewtonIntegrator))
-
-
-def install_rattler_quench(params, gravity):
-    """Every numerics.rattler_quench_every steps (0 = never) the rattler quench
-    (``_rattler_quench``), replacing the twist quench. Idempotent. Returns the period."""
-    import __main__
-    from yade.wrapper import PyRunner
-    grains = [b for b in O.bodies if b is not None and b.dynamic and isinstance(b.shape, Sphere)]
-    setattr(__main__, RATTLER_QUENCH, lambda: _rattler_quench(grains, gravity))
-    engines = [e for e in O.engines if getattr(e, "label", "") not in (RATTLER_QUENCH, TWIST_QUENCH)]
-    every = int(params["numerics"]["rattler_quench_every"])
-    if every > 0:
-        engines.append(PyRunner(command=RATTLER_QUENCH + "()", iterPeriod=every, label=RATTLER_QUENCH))
-    O.engines = engines
-    return every
-
-
 def enter_final_stage(params):
     """Settings of the final settling at the real density (params ``numerics``): O.dt =
     final_dt_safety * PWaveTimeStep, NewtonIntegrator damping = final_damping, and every
     rattler_quench_every steps (0 = never) the rattler quench (``_rattler_quench``). Idempotent, so a
     resumed run re-applies it. Returns a one-line description for the log and meta.yaml."""
-    from yade.wrapper import NewtonIntegrator
+    import __main__
+    from yade.wrapper import NewtonIntegrator, PyRunner
     nm = params["numerics"]
     set_wall_friction(params["walls"]["mu"], params["material"]["mu_f"])   # after the unloading
     from .builder import bounded_time_step
@@ -182,7 +162,13 @@ def enter_final_stage(params):
         if isinstance(e, NewtonIntegrator):
             e.damping = nm["final_damping"]
             gravity = e.gravity
-    every = install_rattler_quench(params, gravity)
+    grains = [b for b in O.bodies if b is not None and b.dynamic and isinstance(b.shape, Sphere)]
+    setattr(__main__, RATTLER_QUENCH, lambda: _rattler_quench(grains, gravity))
+    engines = [e for e in O.engines if getattr(e, "label", "") not in (RATTLER_QUENCH, TWIST_QUENCH)]
+    every = int(nm["rattler_quench_every"])
+    if every > 0:
+        engines.append(PyRunner(command=RATTLER_QUENCH + "()", iterPeriod=every, label=RATTLER_QUENCH))
+    O.engines = engines
     quench = (f"rattler quench (contactless grains: upward velocity; single contact: twist) "
               f"every {every} steps" if every > 0
               else "no rattler quench")
@@ -270,8 +256,6 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
     end on the same criterion with the same settings. While unloading, the side walls are
     frictionless for the first numerics.unload_release_steps of each halving. s > 1 with
     unload_steps = 0 stops after the deposit (measured biased: +6 % coordination, docs/specimen.md).
-    With numerics.scaled_deposit_handover a scaled deposit, once the handover rule holds, runs on
-    to its criterion with the rattler quench (state deposit_handover: where the rule held).
 
     The final stage ends on the criterion with the all-grain kinetic-energy ratio allowed
     numerics.final_rattler_ke_factor x its maximum (the skeleton's, grains with >= 2 contacts,
@@ -295,8 +279,7 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
         if fill:
             print(f"[{label}] preparation {params['preparation']['method']}: {fill}", flush=True)
         deposit_params = params
-        device = s > 1.0 and params["numerics"]["scaled_deposit_handover"]
-        if s <= 1.0 or device:
+        if s <= 1.0:
             # Unscaled: the deposit is already at the real density, where caged fines bounce for
             # ~3e5 steps and their impacts keep the unbalanced force at 0.02-0.08 (the reason for
             # the final stage). Hand over to the final stage once the skeleton is at rest: its
@@ -317,25 +300,8 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
                                                    * eq["kinetic_energy_ratio_max"]),
                 unbalanced_force_max=nm["handover_uf_factor"] * eq["unbalanced_force_max"]))
         cloud_window.install(params, state)       # idempotent; off unless cloud_window_every > 0
-        if device and "deposit_handover" not in state:
-            state["deposit_handover"] = run_to_equilibrium(
-                deposit_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit")
-            state["consecutive"] = 0
-        if device:
-            # numerics.scaled_deposit_handover: the skeleton is at rest; what still moves are
-            # caged fines (at paper scale 96 % of the kinetic energy). Ending the deposit there
-            # moved their settling into the final stage, where a step is ~10 x less simulated
-            # time (quick seed 1: Ek ratio flat at 3.9e-4 for 24,000 final steps), so they are
-            # quenched here, at the deposit's density, until the plain criterion holds
-            install_rattler_quench(params, _gravity())
-            print(f"[{label}] deposit: skeleton at rest at step {state['deposit_handover']['step']}; "
-                  "rattler quench on until the criterion", flush=True)
-            deposit_params = params
         state["deposit_equilibrium"] = run_to_equilibrium(
             deposit_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit")
-        if device:                                 # the deposit's own engines again
-            O.engines = [e for e in O.engines if getattr(e, "label", "") != RATTLER_QUENCH]
-            install_twist_quench(params)
         if "cloud_window" in state:
             cloud_window.finish(state)
         state["deposit_steps"] = int(O.iter)

@@ -1,0 +1,50 @@
+"""A killed run and the params it is resumed with (scene/checkpoint.py).
+
+Changed bookkeeping (``run.``, checkpoint.RESUME_KEYS) resumes from the checkpoint, the change
+printed; any other change starts afresh and keeps the old checkpoint as
+``.checkpoint.other-params/``, so that a mistyped --set cannot throw away hours of a build.
+"""
+import subprocess
+
+import pytest
+
+from conftest import LAUNCH, ROOT, SYSTEM_PYTHON, kill_after_first_checkpoint, need_yade, read_meta
+
+pytestmark = [pytest.mark.yade]
+
+SMALL_SMOKE = ["--sample", "sample1", "--profile", "smoke", "--seed", "2",
+               "--set", "specimen.box_side=0.05", "--set", "specimen.target_height=0.05"]
+
+
+def _checkpointed(out):
+    return [SYSTEM_PYTHON, LAUNCH, "specimen", *SMALL_SMOKE, "--out", str(out),
+            "--set", "run.checkpoint_interval_s=1.0", "--set", "density_scaling=30"]
+
+
+def test_a_killed_run_resumes_with_changed_bookkeeping(tmp_path):
+    need_yade()
+    out = tmp_path / "switch"
+    kill_after_first_checkpoint(_checkpointed(out), out)
+    res = subprocess.run(_checkpointed(out) + ["--set", "run.progress_interval_s=2.5"],
+                         capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    assert "resuming from checkpoint" in res.stdout
+    assert "; changed: run.progress_interval_s " in res.stdout and "-> 2.5" in res.stdout
+    assert not (out / ".checkpoint.other-params").exists()
+    assert read_meta(out)["params"]["run"]["progress_interval_s"] == 2.5
+
+
+def test_other_params_start_afresh_and_keep_the_old_checkpoint(tmp_path):
+    need_yade()
+    out = tmp_path / "other"
+    kill_after_first_checkpoint(_checkpointed(out), out)
+    with open(out / ".checkpoint" / "state.json") as fh:
+        killed = fh.read()
+    res = subprocess.run(_checkpointed(out) + ["--set", "numerics.damping=0.3"],
+                         capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    assert "resuming from checkpoint" not in res.stdout
+    assert "made with other params (numerics.damping 0.2 -> 0.3): starting afresh" in res.stdout
+    kept = out / ".checkpoint.other-params"
+    assert (kept / "scene.yade.gz").is_file() and (kept / "state.json").read_text() == killed
+    assert read_meta(out)["params"]["numerics"]["damping"] == 0.3
