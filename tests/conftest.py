@@ -46,9 +46,10 @@ def run_yade_probe(folder, header, probe, timeout=300):
     return json.loads(line[0][len("PROBE_JSON "):])
 
 
-def kill_after_first_checkpoint(args, out, wait=0.5):
+def kill_after_first_checkpoint(args, out, wait=0.5, also=None):
     """Start ``args`` (a checkpointed run into ``out``), SIGKILL its process group ``wait`` s after
-    its first checkpoint appears; asserts that it did appear and that nothing was exported yet."""
+    its first checkpoint appears (and the path ``also``, if given: e.g. the old checkpoint moved
+    aside first); asserts that it did appear and that nothing was exported yet."""
     import signal
     import time
     proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -56,7 +57,8 @@ def kill_after_first_checkpoint(args, out, wait=0.5):
     scene_file = os.path.join(str(out), ".checkpoint", "scene.yade.gz")
     t0 = time.time()
     try:
-        while not os.path.exists(scene_file) and time.time() - t0 < 120 and proc.poll() is None:
+        while (not os.path.exists(scene_file) or (also and not os.path.exists(also))) \
+                and time.time() - t0 < 120 and proc.poll() is None:
             time.sleep(0.2)
         assert os.path.exists(scene_file), "no checkpoint written"
         time.sleep(wait)

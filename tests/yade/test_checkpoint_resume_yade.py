@@ -2,7 +2,8 @@
 
 Changed bookkeeping (``run.``, checkpoint.RESUME_KEYS) resumes from the checkpoint, the change
 printed; any other change starts afresh and keeps the old checkpoint as
-``.checkpoint.other-params/``, so that a mistyped --set cannot throw away hours of a build.
+``.checkpoint.other-params/`` (then ``-2``, ...), and the old params take it back: a mistyped
+--set cannot throw away hours of a build.
 """
 import subprocess
 
@@ -34,17 +35,23 @@ def test_a_killed_run_resumes_with_changed_bookkeeping(tmp_path):
     assert read_meta(out)["params"]["run"]["progress_interval_s"] == 2.5
 
 
-def test_other_params_start_afresh_and_keep_the_old_checkpoint(tmp_path):
+def test_other_params_keep_the_old_checkpoint_and_the_old_params_take_it_back(tmp_path):
     need_yade()
     out = tmp_path / "other"
     kill_after_first_checkpoint(_checkpointed(out), out)
-    with open(out / ".checkpoint" / "state.json") as fh:
-        killed = fh.read()
-    res = subprocess.run(_checkpointed(out) + ["--set", "numerics.damping=0.3"],
-                         capture_output=True, text=True, timeout=300, cwd=ROOT)
-    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
-    assert "resuming from checkpoint" not in res.stdout
-    assert "made with other params (numerics.damping 0.2 -> 0.3): starting afresh" in res.stdout
+    first = (out / ".checkpoint" / "state.json").read_text()
+    # other params: a fresh run, the first checkpoint kept aside (killed once its own exists)
     kept = out / ".checkpoint.other-params"
-    assert (kept / "scene.yade.gz").is_file() and (kept / "state.json").read_text() == killed
-    assert read_meta(out)["params"]["numerics"]["damping"] == 0.3
+    kill_after_first_checkpoint(_checkpointed(out) + ["--set", "numerics.damping=0.3"], out,
+                                also=str(kept / "scene.yade.gz"))
+    assert (kept / "state.json").read_text() == first
+    assert " damping: 0.3" in (out / ".checkpoint" / "params.yaml").read_text()
+    # the first params again: their kept checkpoint is resumed, the other one kept in turn
+    res = subprocess.run(_checkpointed(out), capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    assert "was made with these params: it is the checkpoint again" in res.stdout
+    assert "resuming from checkpoint" in res.stdout and "starting afresh" not in res.stdout
+    second = out / ".checkpoint.other-params-2"
+    assert (second / "scene.yade.gz").is_file() and " damping: 0.3" in (second / "params.yaml").read_text()
+    assert not kept.exists()
+    assert read_meta(out)["params"]["numerics"]["damping"] == 0.2

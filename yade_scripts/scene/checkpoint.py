@@ -4,9 +4,10 @@ Definition: with ``run.checkpoint_interval_s`` > 0 the run keeps DIR/.checkpoint
 params.yaml (the resolved params), scene.yade.gz (O.save) and state.json (the script's state).
 Running the same command again (same resolved params) O.loads the scene and continues, also when
 the params differ only in RESUME_KEYS (the run's bookkeeping; the changes are printed and the
-checkpoint's params.yaml updated). Other params start afresh and
-keep the old checkpoint as DIR/.checkpoint.other-params/ (replacing an older one there), so that
-a mistyped --set cannot throw away a build of many hours. The export removes the checkpoint
+checkpoint's params.yaml updated). Other params start afresh and keep the old checkpoint as
+DIR/.checkpoint.other-params/ (-2, -3, ... when that name is taken; none is ever replaced), and a
+kept checkpoint that the params of a later run can resume becomes the checkpoint again: a
+mistyped --set cannot throw away a build of many hours. The export removes the checkpoint
 once the new export is complete (scene/export.py); an interrupted run (Ctrl-C, kill) keeps the last
 one. DIR itself was checked before any work (scene/outdir.py: a new or empty folder or a run
 folder of the same command). Inside yade, but for the fork's checks and seeding (pure Python).
@@ -31,7 +32,7 @@ import time
 import yaml
 
 from . import params as P
-from .outdir import OTHER_PARAMS
+from .outdir import OTHER_PARAMS, kept_checkpoints
 
 
 #: the checkpoint taken when the final stage begins, the start of forks (kept after the export)
@@ -182,13 +183,11 @@ def resume_or_build(params, out_dir, build, label):
     ckpt = os.path.join(out_dir, ".checkpoint")
     use = params["run"]["checkpoint_interval_s"] > 0
     state = None
+    now = P.to_plain(params)
+    if use:
+        _swap_in_kept(out_dir, ckpt, now, label)
     if use and os.path.isfile(os.path.join(ckpt, "params.yaml")):
-        try:
-            with open(os.path.join(ckpt, "params.yaml")) as fh:
-                old = yaml.safe_load(fh)
-        except (OSError, yaml.YAMLError):
-            old = None
-        changes, resumable = resume_changes(old, P.to_plain(params))
+        changes, resumable = resume_changes(_params_of(ckpt), now)
         said = ", ".join(f"{k} {a!r} -> {b!r}" for k, (a, b) in list(changes.items())[:8])
         if resumable:
             state = load_checkpoint(ckpt)
@@ -201,8 +200,7 @@ def resume_or_build(params, out_dir, build, label):
                 print(f"[{label}] resuming from checkpoint {ckpt} at step {O.iter}, "
                       f"t = {O.time:.4g} s" + (f"; changed: {said}" if changes else ""), flush=True)
         else:
-            kept = os.path.join(out_dir, OTHER_PARAMS)
-            shutil.rmtree(kept, ignore_errors=True)
+            kept = _free_kept_name(out_dir)
             os.rename(ckpt, kept)
             print(f"[{label}] {ckpt} was made with other params ({said}{' ...' if len(changes) > 8 else ''}): "
                   f"starting afresh; that checkpoint is kept as {kept}", flush=True)
@@ -213,6 +211,43 @@ def resume_or_build(params, out_dir, build, label):
             os.makedirs(ckpt, exist_ok=True)
             P.dump(params, os.path.join(ckpt, "params.yaml"))
     return state, (ckpt if use else None)
+
+
+def _params_of(checkpoint_dir):
+    """The params.yaml of a checkpoint as a dict, or None when unreadable."""
+    try:
+        with open(os.path.join(checkpoint_dir, "params.yaml")) as fh:
+            return yaml.safe_load(fh)
+    except (OSError, yaml.YAMLError):
+        return None
+
+
+def _free_kept_name(out_dir):
+    """OUT_DIR/.checkpoint.other-params, or -2, -3, ...: the first free one (none is replaced)."""
+    n, name = 1, OTHER_PARAMS
+    while os.path.lexists(os.path.join(out_dir, name)):
+        n += 1
+        name = f"{OTHER_PARAMS}-{n}"
+    return os.path.join(out_dir, name)
+
+
+def _swap_in_kept(out_dir, ckpt, now, label):
+    """When a kept checkpoint (``kept_checkpoints``) can be resumed with the params ``now`` and the
+    current one cannot (or there is none), put the kept one back as the checkpoint, keeping the
+    current one aside in its place: a run restarted by mistake and then given its old params back
+    continues where it was."""
+    if os.path.isfile(os.path.join(ckpt, "params.yaml")) and resume_changes(_params_of(ckpt), now)[1]:
+        return
+    for name in kept_checkpoints(out_dir):
+        kept = os.path.join(out_dir, name)
+        if os.path.isfile(os.path.join(kept, "scene.yade.gz")) and resume_changes(_params_of(kept), now)[1]:
+            if os.path.lexists(ckpt):
+                aside = _free_kept_name(out_dir)
+                os.rename(ckpt, aside)
+                print(f"[{label}] {ckpt} (other params) is kept as {aside}", flush=True)
+            os.rename(kept, ckpt)
+            print(f"[{label}] {kept} was made with these params: it is the checkpoint again", flush=True)
+            return
 
 
 def save_checkpoint(checkpoint_dir, state):

@@ -8,7 +8,7 @@ the run folder ``runs/<table>/<description>/`` of a yade-batch row) must be
 * a previous run folder of the SAME command: ``meta.yaml`` whose ``kind`` is the command (a
   complete export), ``.checkpoint/params.yaml`` whose ``command`` is the command (a killed run), or
   ``.export.part/meta.yaml`` of that kind (an export that was interrupted half-way), or
-  ``.checkpoint.other-params/params.yaml`` of that command (a checkpoint kept aside); a folder
+  ``.checkpoint.other-params[-N]/params.yaml`` of that command (a checkpoint kept aside); a folder
   holding nothing but ``.checkpoint`` / ``.export.part`` (a run killed before it wrote either
   file) counts as one too.
 
@@ -30,6 +30,7 @@ Traceback (most recent call last):
 scene.outdir.OutDirError: --out ...: the folder ... holds files that are not a specimen run (notes.txt); ...
 """
 import os
+import re
 import shutil
 
 import yaml
@@ -48,7 +49,24 @@ OWN_FILES = ("spheres.txt", "contacts.csv", "wall_contacts.csv", "members.csv", 
              VTK_SPHERES, VTK_INTERACTIONS, "heap.png", "meta.yaml")
 CHECKPOINT = ".checkpoint"      # a running/killed run's checkpoint (scene/checkpoint.py)
 STAGING = ".export.part"        # the export being written (scene/export.py)
-OTHER_PARAMS = ".checkpoint.other-params"   # a checkpoint of other params, kept when a run restarted
+OTHER_PARAMS = ".checkpoint.other-params"   # checkpoints of other params (-2, -3, ...: more of them),
+                                            # kept when a run restarted (scene/checkpoint.py)
+
+
+def kept_checkpoints(folder):
+    """Names of the checkpoints kept aside in ``folder`` (OTHER_PARAMS, OTHER_PARAMS-2, ...), sorted.
+
+    >>> import tempfile; d = tempfile.mkdtemp()
+    >>> for n in (".checkpoint.other-params-2", ".checkpoint.other-params", "notes"): os.mkdir(os.path.join(d, n))
+    >>> kept_checkpoints(d)
+    ['.checkpoint.other-params', '.checkpoint.other-params-2']
+    """
+    try:
+        names = os.listdir(folder)
+    except OSError:
+        return []
+    pattern = re.compile(re.escape(OTHER_PARAMS) + r"(-[0-9]+)?")
+    return sorted((n for n in names if pattern.fullmatch(n)), key=lambda n: (len(n), n))
 
 
 class OutDirError(ParamsError):
@@ -68,12 +86,13 @@ def owner(folder):
     """The command whose run folder ``folder`` is ('specimen', 'repose', ...), or None.
 
     Read from meta.yaml ``kind`` (an export), .checkpoint/params.yaml ``command`` (a killed run),
-    .export.part/meta.yaml ``kind`` (an interrupted export) or .checkpoint.other-params/params.yaml
-    ``command`` (a run restarted with other params, killed before its new checkpoint), in this order.
+    .export.part/meta.yaml ``kind`` (an interrupted export) or a kept checkpoint's params.yaml
+    ``command`` (``kept_checkpoints``: a run restarted with other params, killed before its new
+    checkpoint), in this order.
     """
     for rel, key in (("meta.yaml", "kind"), (os.path.join(CHECKPOINT, "params.yaml"), "command"),
                      (os.path.join(STAGING, "meta.yaml"), "kind"),
-                     (os.path.join(OTHER_PARAMS, "params.yaml"), "command")):
+                     *((os.path.join(k, "params.yaml"), "command") for k in kept_checkpoints(folder))):
         value = _yaml_field(os.path.join(folder, rel), key)
         if isinstance(value, str) and value:
             return value
