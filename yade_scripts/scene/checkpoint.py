@@ -48,6 +48,11 @@ FORK_KEYS = ("numerics.final_dt_safety", "numerics.final_damping", "numerics.rat
 RESUME_KEYS = ("run.",)
 
 
+def _listed(key, keys):
+    """True when the dotted ``key`` is one of ``keys`` (a key ending in '.' names its whole section)."""
+    return any(key == k or (k.endswith(".") and key.startswith(k)) for k in keys)
+
+
 def resume_changes(old, new):
     """(changes, resumable): {dotted key: (checkpoint's value, now)} of a checkpoint made with
     ``old`` params resumed with ``new``, and whether every change is one of RESUME_KEYS. A key
@@ -61,16 +66,11 @@ def resume_changes(old, new):
     False
     """
     changes = P.changed_keys(old, new) if isinstance(old, dict) else {"(unreadable params.yaml)": (old, None)}
-    return changes, all(any(k == r or (r.endswith(".") and k.startswith(r)) for r in RESUME_KEYS)
-                        for k in changes)
+    return changes, all(_listed(k, RESUME_KEYS) for k in changes)
 
 
 class ForkError(P.ParamsError):
     """A fork that cannot start; the message is one line naming the folder or the key."""
-
-
-def _forkable(key):
-    return any(key == k or (k.endswith(".") and key.startswith(k)) for k in FORK_KEYS)
 
 
 def fork_changes(source_run, params):
@@ -85,19 +85,14 @@ def fork_changes(source_run, params):
     ...
     scene.checkpoint.ForkError: --fork ...: no final-stage copy (.stage_final/) ...
     """
-    path = os.path.join(source_run, STAGE_FINAL, "params.yaml")
-    try:
-        with open(path) as fh:
-            old = yaml.safe_load(fh)
-    except (OSError, yaml.YAMLError):
-        old = None
+    old = _params_of(os.path.join(source_run, STAGE_FINAL))
     if not isinstance(old, dict) or not os.path.isfile(os.path.join(source_run, STAGE_FINAL, "scene.yade.gz")):
         raise ForkError(f"--fork {source_run}: no final-stage copy ({STAGE_FINAL}/) in that folder: "
                         "only a run with run.checkpoint_interval_s > 0 that reached its final stage "
                         "(code of 2026-12-17 or later) has one")
     changes = P.changed_keys(old, P.to_plain(params))
     for k, (a, b) in changes.items():
-        if not _forkable(k):
+        if not _listed(k, FORK_KEYS):
             raise ForkError(f"--fork {source_run}: {k} differs from the source run's ({a!r} -> {b!r}); "
                             f"a fork may change only what acts from the final stage on "
                             f"({', '.join(FORK_KEYS)})")
