@@ -62,6 +62,12 @@ numerics:
   # the pile are kept from seeing each other (collider masks; they fall in rigid translation, so
   # those pairs never touch and only cost time); 0 = off
   cloud_window_every: 0
+  # deposit device (scene/bed_sleep.py): > 0 = every this many steps, grains slower than
+  # bed_sleep_speed (m/s, max(|v|, |w| R)) at two checks that touch no faster grain sleep (not
+  # dynamic, their contacts with each other and the walls out of the loop) until a moving grain
+  # touches them or their load changes; the deposit ends only with every grain awake; 0 = off
+  bed_sleep_every: 0
+  bed_sleep_speed: 1.0e-4
   # InsertionSortCollider.targetInterv: 100 = YADE's default (slow grains get a short sweep, the
   # collider runs whenever one of them moves); -1 = every grain sweeps verletDist (collision
   # detection is exact either way; only how often the collider runs and how many pairs it keeps)

@@ -25,6 +25,22 @@ if HELPERS not in sys.path:
     sys.path.insert(0, HELPERS)
 
 
+#: a probe's first lines (run_yade_probe, header ``ROOT = ...``): yade_scripts importable and
+#: ``lib`` = specimen.py's functions without its main(), so a probe builds scenes as the script does
+SPECIMEN_LIB = r'''
+import json, sys
+sys.path.insert(0, ROOT + "/yade_scripts")
+from yade import O
+from yade.wrapper import Sphere
+from scene import params as P
+from scene.spec import spec_from_params
+src = open(ROOT + "/yade_scripts/specimen.py").read()
+assert "\nmain()\nsys.exit(0)\n" in src
+lib = {"__name__": "specimen_lib"}
+exec(compile(src.replace("\nmain()\nsys.exit(0)\n", "\n"), "specimen.py", "exec"), lib)
+'''
+
+
 def launch(*args, timeout=600):
     """Run ``launch.py ARGS`` under YADE's Python; CompletedProcess with text output."""
     return subprocess.run([SYSTEM_PYTHON, LAUNCH, *args], capture_output=True, text=True,
@@ -67,6 +83,23 @@ def kill_after_first_checkpoint(args, out, wait=0.5, also=None):
             os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
     assert not os.path.exists(os.path.join(str(out), "meta.yaml")), "killed before the export"
+
+
+def overlaps_without_contact(out, depth=1e-9):
+    """Pairs of an exported specimen ``out`` that overlap deeper than ``depth`` (m) without a row in
+    contacts.csv: a contact the collider missed. A contact made by the very last step has no
+    interaction yet (measured 5.8e-12 m on smoke seed 4); equilibrium contacts overlap by
+    1e-8-6e-8 m, a grain that passed through another by ~mm."""
+    import numpy as np
+    from scipy.spatial import cKDTree
+    s = np.loadtxt(os.path.join(str(out), "spheres.txt"))
+    c, r = s[:, :3], s[:, 3]
+    pairs = cKDTree(c).query_pairs(2 * r.max(), output_type="ndarray")
+    gap = np.linalg.norm(c[pairs[:, 0]] - c[pairs[:, 1]], axis=1) - r[pairs[:, 0]] - r[pairs[:, 1]]
+    overlapping = {tuple(p) for p in pairs[gap < -depth]}
+    rows = np.loadtxt(os.path.join(str(out), "contacts.csv"), delimiter=",", skiprows=1, usecols=(0, 1),
+                      ndmin=2).astype(int)
+    return overlapping - {tuple(sorted(x)) for x in rows}
 
 
 def read_meta(folder):

@@ -19,7 +19,7 @@ sys.path.insert(0, os.path.join(ROOT, "studies"))          # the studies import 
 import scoria  # noqa: E402
 
 #: YADE-side modules that import yade at module level (their examples cannot run here).
-NEEDS_YADE = {"scene.builder", "scene.cloud_window", "scene.equilibrium", "scene.protocol", "scene.export",
+NEEDS_YADE = {"scene.builder", "scene.bed_sleep", "scene.cloud_window", "scene.equilibrium", "scene.protocol", "scene.export",
               "scene.cylinder", "scene.rolling_radius"}
 
 

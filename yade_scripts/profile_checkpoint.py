@@ -2,13 +2,16 @@
 
 Run (headless; -jN sets YADE's OpenMP threads):
     yade -jN -n -x yade_scripts/profile_checkpoint.py RUN_DIR N_STEPS OUT.json [verlet=V] [cloud_window=K]
-        [collider.ATTR=VALUE ...] [ig2.ATTR=VALUE ...]
+        [bed_sleep=K] [collider.ATTR=VALUE ...] [ig2.ATTR=VALUE ...]
 
 verlet=V (optional; a bare number means the same): the collider's verletDist for the timed steps
 (m; negative: a fraction of the smallest radius, YADE's convention), to measure what the potential
 interactions cost. cloud_window=K (optional, a deposit checkpoint): the deposit device of
 scene/cloud_window.py, checked every K steps, installed on the loaded scene (grains still in the
-cloud's rigid fall are hidden), whatever the run's own params say. collider.ATTR=VALUE: an
+cloud's rigid fall are hidden), whatever the run's own params say. bed_sleep=K (optional, a deposit
+checkpoint): the deposit device of scene/bed_sleep.py, checked every K steps, installed likewise;
+its first 2 K + 10 steps (grains sleep after two calm checks) are run before the timing starts
+and are not timed. collider.ATTR=VALUE: an
 attribute of the InsertionSortCollider for the timed steps (e.g. collider.targetInterv=-1, the
 same sweep distance for every grain; YADE's default 100 shrinks the sweep of slow grains).
 ig2.ATTR=VALUE: an attribute set on each geometry functor of the InteractionLoop that has it (e.g.
@@ -33,12 +36,12 @@ import yaml  # noqa: E402
 
 
 USAGE = ("usage: yade -jN -n -x profile_checkpoint.py RUN_DIR N_STEPS OUT.json [verlet=V] [cloud_window=K] "
-         "[collider.ATTR=VALUE ...] [ig2.ATTR=VALUE ...]")
+         "[bed_sleep=K] [collider.ATTR=VALUE ...] [ig2.ATTR=VALUE ...]")
 
 
 def _options(args):
-    """{'verlet': float or None, 'cloud_window': int} from the arguments after OUT.json."""
-    opts = {"verlet": None, "cloud_window": 0}
+    """{'verlet': float or None, 'cloud_window': int, 'bed_sleep': int, ...} from the arguments after OUT.json."""
+    opts = {"verlet": None, "cloud_window": 0, "bed_sleep": 0}
     for arg in args:
         key, _, value = arg.rpartition("=") if "=" in arg else ("verlet", "=", arg)
         if key == "verlet":
@@ -51,10 +54,10 @@ def _options(args):
                 opts.setdefault(key.split(".", 1)[0], {})[key.split(".", 1)[1]] = float(value)
             except ValueError:
                 raise ValueError(f"{key}: a number, got {value!r}") from None
-        elif key == "cloud_window":
+        elif key in ("cloud_window", "bed_sleep"):
             if not value.isdigit() or int(value) < 1:
-                raise ValueError(f"cloud_window: a whole number of steps >= 1, got {value!r}")
-            opts["cloud_window"] = int(value)
+                raise ValueError(f"{key}: a whole number of steps >= 1, got {value!r}")
+            opts[key] = int(value)
         else:
             raise ValueError(f"{arg!r}: unknown option ({USAGE})")
     return opts
@@ -100,6 +103,18 @@ def main():
         if opts["cloud_window"]:
             params["numerics"]["cloud_window_every"] = opts["cloud_window"]
         cloud_window.install(params, state)
+    warmup = 10
+    if opts["bed_sleep"]:
+        if stage != "deposit":
+            raise SystemExit(f"error: bed_sleep: a device of the deposit, the checkpoint is in stage {stage!r}")
+        from scene import bed_sleep
+        # a checkpoint of older code lacks the device's keys: today's defaults (params/base.yaml)
+        with open(os.path.join(os.path.dirname(os.path.abspath(sys.argv[0])), "..", "params", "base.yaml")) as fh:
+            for key, value in yaml.safe_load(fh)["numerics"].items():
+                params["numerics"].setdefault(key, value)
+        params["numerics"]["bed_sleep_every"] = opts["bed_sleep"]
+        bed_sleep.install(params, state)
+        warmup = 2 * opts["bed_sleep"] + 10
     threads = O.numThreads           # yade -jN
     n_spheres = sum(1 for b in O.bodies if isinstance(b.shape, Sphere))
     for e in O.engines:
@@ -117,7 +132,7 @@ def main():
                     raise SystemExit(f"error: no geometry functor has an attribute {attr!r}")
                 for f in having:         # e.g. the sphere-sphere functor only
                     setattr(f, attr, type(getattr(f, attr))(value))
-    O.run(10, True)                 # the collider's first sort and any lazy setup: not timed
+    O.run(warmup, True)             # the collider's first sort, lazy setup, the first sleepers: not timed
     O.timingEnabled = True
     timing.reset()
     t0, i0 = time.time(), O.iter
@@ -138,6 +153,7 @@ def main():
            "collider": {k: getattr(c, k) for c in O.engines if type(c).__name__ == "InsertionSortCollider"
                         for k in ("verletDist", "numAction", "targetInterv", "minSweepDistFactor")},
            "cloud_window": state.get("cloud_window"),
+           "bed_sleep": state.get("bed_sleep"),
            "dt": float(O.dt), "wall_s": wall, "steps_per_s": (O.iter - i0) / wall,
            "particle_steps_per_s": n_spheres * (O.iter - i0) / wall,
            "engines_wall_s": total, "engines": engines,

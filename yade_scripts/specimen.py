@@ -90,7 +90,8 @@ def export_specimen(params, spec, state, eq, out_dir):
                                unload_steps_per_halving=params["numerics"]["unload_steps"],
                                deposit_steps=state["deposit_steps"],
                                steps_after_deposit=int(O.iter) - state["deposit_steps"],
-                               cloud_window=state.get("cloud_window"))
+                               cloud_window=state.get("cloud_window"),
+                               bed_sleep=state.get("bed_sleep"))
     meta["deposit_equilibrium"] = state["deposit_equilibrium"]
     if "forked_from" in state:      # launch.py specimen --fork (scene/checkpoint.py)
         meta["forked_from"] = state["forked_from"]

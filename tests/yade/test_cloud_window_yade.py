@@ -14,22 +14,12 @@ import os
 
 import numpy as np
 import pytest
-from scipy.spatial import cKDTree
 
-from conftest import ROOT, launch, need_yade, run_yade_probe
+from conftest import ROOT, SPECIMEN_LIB, launch, need_yade, overlaps_without_contact, run_yade_probe
 
-PROBE = r'''
-import json, sys
-sys.path.insert(0, ROOT + "/yade_scripts")
+PROBE = SPECIMEN_LIB + r'''
 import numpy as np
-from yade import O
-from yade.wrapper import Sphere
-from scene import cloud_window, params as P
-from scene.spec import spec_from_params
-src = open(ROOT + "/yade_scripts/specimen.py").read()
-assert "\nmain()\nsys.exit(0)\n" in src
-lib = {"__name__": "specimen_lib"}
-exec(compile(src.replace("\nmain()\nsys.exit(0)\n", "\n"), "specimen.py", "exec"), lib)
+from scene import cloud_window
 params = P.resolve("specimen", "sample1", "smoke", sets=["seed=3"])
 out = {}
 for every, interv in ((0, 100), (50, 100), (0, -1), (0, -2)):
@@ -85,17 +75,8 @@ def test_a_smoke_specimen_built_with_the_window_has_no_overlap_without_a_contact
     res = launch("specimen", "--sample", "sample1", "--profile", "smoke", "--out", str(out), "--seed", "4",
                  "--set", "numerics.cloud_window_every=50")
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
-    s = np.loadtxt(out / "spheres.txt")
-    c, r = s[:, :3], s[:, 3]
-    pairs = cKDTree(c).query_pairs(2 * r.max(), output_type="ndarray")
-    gap = np.linalg.norm(c[pairs[:, 0]] - c[pairs[:, 1]], axis=1) - r[pairs[:, 0]] - r[pairs[:, 1]]
-    # a contact made by the very last step has no interaction yet: measured 5.8e-12 m (seed 4);
-    # equilibrium contacts overlap by 1e-8-6e-8 m, a grain passing through another by ~mm
-    deep = gap < -1e-9
-    overlapping = {tuple(p) for p in pairs[deep]}
-    rows = np.loadtxt(out / "contacts.csv", delimiter=",", skiprows=1, usecols=(0, 1), ndmin=2).astype(int)
-    contacts = {tuple(sorted(x)) for x in rows}
-    assert overlapping <= contacts, f"overlaps without a contact: {sorted(overlapping - contacts)[:5]}"
+    missed = overlaps_without_contact(out)
+    assert not missed, f"overlaps without a contact: {sorted(missed)[:5]}"
     meta = (out / "meta.yaml").read_text()
     assert "cloud_window:" in meta and "done: true" in meta
     assert os.path.isfile(out / "spheres.txt")

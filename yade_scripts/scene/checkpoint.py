@@ -245,8 +245,23 @@ def _swap_in_kept(out_dir, ckpt, now, label):
             return
 
 
+#: functions run before every save_checkpoint: a device that takes contacts out of the scene
+#: (scene/bed_sleep.py) puts them back first, so that a checkpoint is always the whole scene
+_BEFORE_SAVE = []
+
+
+def before_save(fn, remove=False):
+    """Run ``fn()`` before every save_checkpoint from now on (or no longer, with ``remove``)."""
+    if fn in _BEFORE_SAVE:
+        _BEFORE_SAVE.remove(fn)
+    if not remove:
+        _BEFORE_SAVE.append(fn)
+
+
 def save_checkpoint(checkpoint_dir, state):
     """O.save the scene and dump ``state`` (JSON) into ``checkpoint_dir`` atomically."""
+    for fn in _BEFORE_SAVE:
+        fn()
     os.makedirs(checkpoint_dir, exist_ok=True)
     tmp = os.path.join(checkpoint_dir, "scene.part.yade.gz")
     from yade import O

@@ -131,7 +131,8 @@ def _settled(speed):
     return n, total
 
 
-def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="specimen", snapshot=None):
+def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="specimen", snapshot=None,
+                       on_met=None):
     """Run until the criterion holds; return the ``equilibrium`` dict for meta.yaml.
 
     ``d_min`` (m) is the smallest grain diameter; ``state`` is the dict carried by checkpoints
@@ -141,8 +142,10 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
     itself, the same unbalanced force and consecutive checks), ``callback(F, equilibrium dict)``
     is called once (``state["snapshots"]``) and the run goes on: the validation of
     numerics.final_rattler_ke_factor compares those snapshots with the end of the same
-    trajectory. Stepping, progress lines and checkpoints: scene/runner.py. Raises NotSettled on
-    the hard limits.
+    trajectory. ``on_met()``, if given, is called when the criterion has held for the
+    consecutive checks; if it returns True (it changed the scene: scene/bed_sleep.py wakes its
+    sleepers), the count starts again. Stepping, progress lines and checkpoints:
+    scene/runner.py. Raises NotSettled on the hard limits.
     """
     eq = params["equilibrium"]
     state = state if state is not None else {}
@@ -176,6 +179,9 @@ def run_to_equilibrium(params, d_min, state=None, checkpoint_dir=None, label="sp
                     ke / eq["kinetic_energy_ratio_max"] if math.isfinite(ke) else 1e9)
         history.append((O.iter, math.log(max(worse, 1e-12))))
         history = history[-20:]
+        if state["consecutive"] >= eq["consecutive_checks"] and on_met is not None and on_met():
+            log(f"[{label}] criterion met at step {O.iter} with grains asleep: all awake, checking again")
+            state["consecutive"] = 0
         if state["consecutive"] >= eq["consecutive_checks"]:
             log(f"[{label}] equilibrium met at step {O.iter}, t = {O.time:.4g} s: unbalanced force "
                 f"{uf:.3g}, kinetic energy ratio {ke:.3g}, wall {state['wall_time']:.1f} s")

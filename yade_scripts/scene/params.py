@@ -71,6 +71,8 @@ RANGES = {
     "numerics.handover_ke_factor": (1.0, None, "-", True),
     "numerics.handover_skeleton_ke_factor": (0.0, None, "-", False),
     "numerics.cloud_window_every": (0, None, "steps", True),
+    "numerics.bed_sleep_every": (0, None, "steps", True),
+    "numerics.bed_sleep_speed": (0.0, None, "m/s", False),
     "numerics.collider_target_interv": (-1, None, "steps", True),
     "numerics.collider_verlet_dist": (-10.0, 1.0, "m or -Rmin", True),
     "numerics.final_rattler_ke_factor": (1.0, None, "-", True),
@@ -481,6 +483,9 @@ def validate(params, where=None):
         raise ParamsError(f"{loc('specimen.truncate_below_mm')}: specimen.truncate_below_mm = {cut} "
                           f"removes the whole GSD (Dmax {max(g['sieve_mm'])} mm)")
     _check_geometry(params, loc)
+    if (get(params, "numerics.bed_sleep_every", 0) or 0) > 0 and "clumps" in (params.get("effects") or {}):
+        raise ParamsError(f"{loc('numerics.bed_sleep_every')}: numerics.bed_sleep_every > 0 with the clumps "
+                          f"effect: the bed-sleep device does not handle clumps (scene/bed_sleep.py); set it to 0")
     snap = get(params, "run.snapshot_final_ke_factor")
     factors = snapshot_factors(snap)
     if not all(isinstance(f, (int, float)) and not isinstance(f, bool) and math.isfinite(f) and f > 1.0

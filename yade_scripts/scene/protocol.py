@@ -28,7 +28,7 @@ import math
 from yade import O, utils
 from yade.wrapper import Sphere
 
-from . import cloud_window, preparation
+from . import bed_sleep, cloud_window, preparation
 from .checkpoint import save_checkpoint, save_stage_entry
 from .equilibrium import _settled, loosened, run_to_equilibrium
 from .params import snapshot_factors
@@ -300,8 +300,12 @@ def settle(params, state, ckpt, label="specimen", snapshot=None):
                                                    * eq["kinetic_energy_ratio_max"]),
                 unbalanced_force_max=nm["handover_uf_factor"] * eq["unbalanced_force_max"]))
         cloud_window.install(params, state)       # idempotent; off unless cloud_window_every > 0
+        bed_sleep.install(params, state)          # idempotent; off unless bed_sleep_every > 0
+        # with sleepers the criterion is met only for the awake grains: wake every grain, end the
+        # device and check again (run_to_equilibrium restarts the count when on_met says True)
         state["deposit_equilibrium"] = run_to_equilibrium(
-            deposit_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit")
+            deposit_params, state["d_min"], state=state, checkpoint_dir=ckpt, label=f"{label} deposit",
+            on_met=lambda: bed_sleep.finish(state))
         if "cloud_window" in state:
             cloud_window.finish(state)
         state["deposit_steps"] = int(O.iter)
