@@ -204,10 +204,11 @@ def paired_group(diffs, ref_means, null=None):
     return out
 
 
-def stage_steps(folder):
-    """{stage name: steps} of a run (meta.yaml performance.stages), {} for older runs."""
+def stage_steps(folder, what="steps"):
+    """{stage name: steps} (or ``what="wall_s"``: wall s) of a run (meta.yaml performance.stages),
+    {} for older runs."""
     stages = (meta_of(folder).get("performance") or {}).get("stages") or {}
-    return {k: int(v["steps"]) for k, v in stages.items() if v.get("steps") is not None}
+    return {k: (int if what == "steps" else float)(v[what]) for k, v in stages.items() if v.get(what) is not None}
 
 
 def archive_name(folder):
@@ -244,7 +245,8 @@ def run_label(folder):
 def model_change_pairs(runs):
     """Device runs without snapshots (a model change, not an early stop) paired with the reference
     run of the same seed: {device folder: {"reference", "paired" (device minus reference),
-    "steps_ratio", "stage_steps_ratio" {stage: ratio}}}."""
+    "steps_ratio", "stage_steps_ratio" and "stage_wall_ratio" {stage: ratio}}} (wall: a device that
+    makes steps cheaper, e.g. numerics.bed_sleep_every, shows there; noisy on a shared machine)."""
     refs = {meta_of(f).get("seed"): f for f, r in runs.items() if r["role"] == "reference"}
     out = {}
     for f, r in runs.items():
@@ -255,8 +257,10 @@ def model_change_pairs(runs):
             continue
         d = paired(runs[ref]["end"], r["end"])
         sd, sr = stage_steps(f), stage_steps(ref)
+        wd, wr = stage_steps(f, "wall_s"), stage_steps(ref, "wall_s")
         out[f] = {"reference": ref, "paired": d, "steps_ratio": d["steps_fraction_kept"],
                   "stage_steps_ratio": {k: sd[k] / sr[k] for k in sd if sr.get(k)},
+                  "stage_wall_ratio": {k: wd[k] / wr[k] for k in wd if wr.get(k)},
                   "stage_steps": sd, "reference_stage_steps": sr}
     return out
 
@@ -395,7 +399,9 @@ def main(argv=None):
             for f, pr in pairs.items():
                 p = pr["paired"]
                 st = ", ".join(f"{k.replace('specimen ', '')} {v:.2f}" for k, v in pr["stage_steps_ratio"].items())
-                print(f"{run_label(f)[-36:]:36s} {diff_cells(p)} {pr['steps_ratio']:6.2f}  {st}")
+                wall = ", ".join(f"{k.replace('specimen ', '')} {v:.2f}" for k, v in pr["stage_wall_ratio"].items())
+                print(f"{run_label(f)[-36:]:36s} {diff_cells(p)} {pr['steps_ratio']:6.2f}  {st}"
+                      + (f"; wall {wall}" if wall else ""))
             summary["model_change"]["paired"] = paired_group([pr["paired"] for pr in pairs.values()], {
                 q: stats([r[q] for r in ref if r.get(q) is not None])[0] for q in TOLERANCE})
             print_groups("model change, paired by seed", {"device minus reference": summary["model_change"]["paired"]})

@@ -14,13 +14,14 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 ARCHIVE = os.path.join(ROOT, "results", "final_stage_quick")
 
 
-def _copy(src, dst, shift=None, steps_factor=1.0):
+def _copy(src, dst, shift=None, steps_factor=1.0, wall_factor=1.0):
     """An archived run, its analysis shifted (porosity by +shift[0], N_c cmc by x shift[1]) and its
-    stages' steps scaled, as a model change that did exactly that would leave it."""
+    stages' steps and wall time scaled, as a model change that did exactly that would leave it."""
     os.makedirs(os.path.join(dst, "analysis"))
     meta = yaml.safe_load(open(os.path.join(src, "meta.yaml")))
     for st in meta["performance"]["stages"].values():
         st["steps"] = int(round(st["steps"] * steps_factor))
+        st["wall_s"] = st["wall_s"] * wall_factor
     meta["steps"] = sum(st["steps"] for st in meta["performance"]["stages"].values())
     yaml.safe_dump(meta, open(os.path.join(dst, "meta.yaml"), "w"))
     a = json.load(open(os.path.join(src, "analysis", "analysis.json")))
@@ -35,7 +36,7 @@ def _copy(src, dst, shift=None, steps_factor=1.0):
 def test_model_change_is_paired_by_seed_and_judged_on_the_stated_tolerance(tmp_path):
     seeds = (1, 2, 3)
     ref = [_copy(os.path.join(ARCHIVE, f"sample1_seed{s}"), str(tmp_path / f"ref{s}")) for s in seeds]
-    dev = [_copy(os.path.join(ARCHIVE, f"sample1_seed{s}"), str(tmp_path / f"dev{s}"), (0.001, 1.02), 0.5)
+    dev = [_copy(os.path.join(ARCHIVE, f"sample1_seed{s}"), str(tmp_path / f"dev{s}"), (0.001, 1.02), 0.5, 0.25)
            for s in seeds]
     res = subprocess.run([sys.executable, os.path.join(ROOT, "studies", "final_stage_study.py"),
                           "--device", *dev, "--reference", *ref, "--out", str(tmp_path / "out")],
@@ -49,6 +50,7 @@ def test_model_change_is_paired_by_seed_and_judged_on_the_stated_tolerance(tmp_p
         assert p["paired"]["porosity"] == pytest.approx(0.001, abs=1e-12)
         assert p["steps_ratio"] == pytest.approx(0.5, rel=1e-3)
         assert set(p["stage_steps_ratio"]) == {"specimen deposit", "specimen unload", "specimen at real density"}
+        assert all(r == pytest.approx(0.25) for r in p["stage_wall_ratio"].values()) and p["stage_wall_ratio"]
     g = mc["groups"]
     assert g["porosity"]["within_tolerance"] and not g["coordination_number"]["within_tolerance"]
     assert mc["paired"]["coordination_number"]["within_tolerance"] is False    # +2 % > 1 %
