@@ -255,6 +255,7 @@ def install(params, state):
         raise ValueError(f"numerics.bed_sleep_every: the scene uses collider masks {sorted(masks)}; "
                          "the device needs YADE's default 1")
     v_s = float(params["numerics"]["bed_sleep_speed"])
+    _now.__init__()                 # a fresh or loaded scene has every grain awake (saved so)
     state.setdefault("bed_sleep", {"every": every, "speed_m_s": v_s, "done": False,
                                    "installed_at_step": int(O.iter)})
     for b in O.bodies:
