@@ -103,3 +103,37 @@ def test_the_device_is_refused_with_clumps_before_any_work(tmp_path):
     assert res.returncode == 2
     assert "numerics.bed_sleep_every" in res.stderr and len(res.stderr.strip().splitlines()) == 1
     assert not out.exists()
+
+
+SMALL_SMOKE = ["--sample", "sample1", "--profile", "smoke", "--seed", "2", "--set", "specimen.box_side=0.05",
+               "--set", "specimen.target_height=0.05", "--set", "run.checkpoint_interval_s=0.3"]
+
+
+@pytest.mark.parametrize("before,after", [(0, 200), (200, 0)])
+def test_a_killed_deposit_resumes_with_the_device_switched_on_or_off(tmp_path, before, after):
+    """checkpoint.RESUME_KEYS lets a long deposit take the device up or drop it: the checkpoint (all
+    grains awake, saved so) is resumed, and the record says from which step the device ran."""
+    import json
+    import subprocess
+    from conftest import LAUNCH, SYSTEM_PYTHON, kill_after_first_checkpoint, read_meta
+    need_yade()
+    out = tmp_path / "switch"
+
+    def cmd(k):
+        return [SYSTEM_PYTHON, LAUNCH, "specimen", *SMALL_SMOKE, "--out", str(out),
+                "--set", f"numerics.bed_sleep_every={k}"]
+    kill_after_first_checkpoint(cmd(before), out)
+    state = json.loads((out / ".checkpoint" / "state.json").read_text())
+    if state.get("stage") != "deposit":
+        pytest.skip(f"the first checkpoint came after the deposit (stage {state.get('stage')})")
+    res = subprocess.run(cmd(after), capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
+    assert "resuming from checkpoint" in res.stdout and "starting afresh" not in res.stdout
+    assert f"numerics.bed_sleep_every {before} -> {after}" in res.stdout.replace("'", "")
+    rec = read_meta(out)["time_saving"]["bed_sleep"]
+    assert rec["done"] is True
+    if after:
+        assert rec["installed_at_step"] > 0, "installed when resumed, not at the start"
+    else:
+        assert rec.get("switched_off_on_resume") is True and rec["installed_at_step"] == 0
+    assert not overlaps_without_contact(out)

@@ -239,6 +239,15 @@ def wake_all():
     _resort()
 
 
+def _default_masks():
+    """Every grain and the collider back to YADE's default masks; the collider re-sorts."""
+    for b in O.bodies:
+        if b is not None and isinstance(b.shape, Sphere) and b.groupMask == AWAKE:
+            b.groupMask = 1
+    _collider().avoidSelfInteractionMask = 0
+    _resort()
+
+
 def install(params, state):
     """Start or resume the device for the deposit (idempotent; no-op when K is 0 or it ended)."""
     import __main__
@@ -247,6 +256,12 @@ def install(params, state):
     every = int(params["numerics"].get("bed_sleep_every", 0))
     O.engines = [e for e in O.engines if getattr(e, "label", "") != ENGINE]
     if every <= 0 or state.get("bed_sleep", {}).get("done"):
+        if "bed_sleep" in state and not state["bed_sleep"].get("done"):
+            # resumed with the device switched off (checkpoint.RESUME_KEYS allows it): its
+            # checkpoint has every grain awake, only the masks are left to undo
+            _default_masks()
+            state["bed_sleep"].update(done=True, asleep=0, stashed=0, ended_at_step=int(O.iter),
+                                      switched_off_on_resume=True)
         return
     if any(b is not None and b.isClump for b in O.bodies):
         raise ValueError("numerics.bed_sleep_every: the bed-sleep device does not handle clumps; set it to 0")
@@ -274,11 +289,7 @@ def finish(state):
     if not running:
         return False
     wake_all()
-    for b in O.bodies:
-        if b is not None and isinstance(b.shape, Sphere) and b.groupMask == AWAKE:
-            b.groupMask = 1
-    _collider().avoidSelfInteractionMask = 0
-    _resort()
+    _default_masks()
     O.engines = [e for e in O.engines if getattr(e, "label", "") != ENGINE]
     checkpoint.before_save(wake_all, remove=True)
     state["bed_sleep"].update(done=True, asleep=0, stashed=0, ended_at_step=int(O.iter))

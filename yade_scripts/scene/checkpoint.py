@@ -3,8 +3,8 @@
 Definition: with ``run.checkpoint_interval_s`` > 0 the run keeps DIR/.checkpoint/ holding
 params.yaml (the resolved params), scene.yade.gz (O.save) and state.json (the script's state).
 Running the same command again (same resolved params) O.loads the scene and continues, also when
-the params differ only in RESUME_KEYS (the run's bookkeeping; the changes are printed and the
-checkpoint's params.yaml updated). Other params start afresh and keep the old checkpoint as
+the params differ only in RESUME_KEYS (the run's bookkeeping and the bed-sleep device; the changes
+are printed and the checkpoint's params.yaml updated). Other params start afresh and keep the old checkpoint as
 DIR/.checkpoint.other-params/ (-2, -3, ... when that name is taken; none is ever replaced), and a
 kept checkpoint that the params of a later run can resume becomes the checkpoint again: a
 mistyped --set cannot throw away a build of many hours. The export removes the checkpoint
@@ -44,8 +44,10 @@ FORK_KEYS = ("numerics.final_dt_safety", "numerics.final_damping", "numerics.rat
 
 
 #: what a resumed run may change: the run's bookkeeping (checkpoint and progress intervals,
-#: snapshots); the stage a run is in is in its state
-RESUME_KEYS = ("run.",)
+#: snapshots; the stage a run is in is in its state) and the bed-sleep deposit device
+#: (scene/bed_sleep.py: it changes when steps are cheap, its record says from which step it ran),
+#: so that a long deposit can switch it on or off; absent in a checkpoint older than the device
+RESUME_KEYS = ("run.", "numerics.bed_sleep_every", "numerics.bed_sleep_speed")
 
 
 def _listed(key, keys):
@@ -64,6 +66,8 @@ def resume_changes(old, new):
     ({'run.progress_interval_s': (5.0, 1.0)}, True)
     >>> resume_changes({"numerics": {"damping": 0.2}}, {"numerics": {"damping": 0.3}})[1]
     False
+    >>> resume_changes({"numerics": {}}, {"numerics": {"bed_sleep_every": 200}})
+    ({'numerics.bed_sleep_every': (None, 200)}, True)
     """
     changes = P.changed_keys(old, new) if isinstance(old, dict) else {"(unreadable params.yaml)": (old, None)}
     return changes, all(_listed(k, RESUME_KEYS) for k in changes)
