@@ -55,3 +55,30 @@ def test_other_params_keep_the_old_checkpoint_and_the_old_params_take_it_back(tm
     assert (second / "scene.yade.gz").is_file() and " damping: 0.3" in (second / "params.yaml").read_text()
     assert not kept.exists()
     assert read_meta(out)["params"]["numerics"]["damping"] == 0.2
+
+
+PAIR_PROBE = r'''
+import json, os, sys
+sys.path.insert(0, ROOT + "/yade_scripts")
+from yade import O, utils
+from scene.checkpoint import save_checkpoint, load_checkpoint
+O.bodies.append(utils.sphere((0, 0, 0), 0.01))
+save_checkpoint("ck", {"stage": "deposit", "step": 0})
+stale = open(os.path.join("ck", "state.json")).read()
+O.run(5, True)
+save_checkpoint("ck", {"stage": "unload", "step": 5})
+# a kill between the scene's replacement and state.json's, and a tool that edits state.json alone
+json.dump(dict(json.loads(stale), forked_from={"run": "source"}), open(os.path.join("ck", "state.json"), "w"))
+print("PROBE_JSON " + json.dumps({"state": load_checkpoint("ck"), "iter": O.iter}))
+'''
+
+
+def test_a_scene_is_resumed_with_its_own_state_even_if_state_json_is_older(tmp_path):
+    """The state travels inside the scene (checkpoint.STATE_TAG), so a kill between the two files'
+    replacements cannot resume a new scene as the stage before; what a tool added to state.json
+    alone (a fork's forked_from) is kept."""
+    from conftest import run_yade_probe
+    res = run_yade_probe(tmp_path, f"ROOT = {ROOT!r}\n", PAIR_PROBE)
+    assert res["iter"] == 5
+    assert res["state"]["stage"] == "unload" and res["state"]["step"] == 5
+    assert res["state"]["forked_from"] == {"run": "source"}

@@ -262,13 +262,24 @@ def before_save(fn, remove=False):
         _BEFORE_SAVE.append(fn)
 
 
+#: the O.tags entry that carries the state inside the saved scene
+STATE_TAG = "scoria_checkpoint_state"
+
+
 def save_checkpoint(checkpoint_dir, state):
-    """O.save the scene and dump ``state`` (JSON) into ``checkpoint_dir`` atomically."""
+    """O.save the scene and dump ``state`` (JSON) into ``checkpoint_dir`` atomically.
+
+    The state also travels inside the scene file (``O.tags[STATE_TAG]``): the two files are
+    replaced one after the other, so a kill between the two replacements would pair a new scene
+    with the state of the checkpoint before (a stage that began in between would be resumed as
+    the one before it). state.json stays for readers that do not load the scene (the status,
+    the launcher's checks)."""
     for fn in _BEFORE_SAVE:
         fn()
     os.makedirs(checkpoint_dir, exist_ok=True)
     tmp = os.path.join(checkpoint_dir, "scene.part.yade.gz")
     from yade import O
+    O.tags[STATE_TAG] = json.dumps(state)
     O.save(tmp)
     os.replace(tmp, os.path.join(checkpoint_dir, "scene.yade.gz"))
     tmpj = os.path.join(checkpoint_dir, "state.part.json")
@@ -278,7 +289,10 @@ def save_checkpoint(checkpoint_dir, state):
 
 
 def load_checkpoint(checkpoint_dir):
-    """O.load a checkpoint; return its state dict, or None if there is none."""
+    """O.load a checkpoint; return its state dict, or None if there is none: the state saved
+    inside the scene, plus the keys that only state.json has (what a tool added without loading
+    the scene: a fork's ``forked_from``, seed_fork); state.json alone for a checkpoint of code
+    before the tag."""
     scene = os.path.join(checkpoint_dir, "scene.yade.gz")
     sfile = os.path.join(checkpoint_dir, "state.json")
     if not (os.path.isfile(scene) and os.path.isfile(sfile)):
@@ -287,4 +301,7 @@ def load_checkpoint(checkpoint_dir):
         state = json.load(fh)
     from yade import O
     O.load(scene)
+    if STATE_TAG in O.tags.keys():
+        own = json.loads(O.tags[STATE_TAG])
+        state = dict(own, **{k: v for k, v in state.items() if k not in own})
     return state
