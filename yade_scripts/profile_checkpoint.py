@@ -107,11 +107,10 @@ def main():
     if opts["bed_sleep"]:
         if stage != "deposit":
             raise SystemExit(f"error: bed_sleep: a device of the deposit, the checkpoint is in stage {stage!r}")
-        from scene import bed_sleep
+        from scene import bed_sleep, params as P
         # a checkpoint of older code lacks the device's keys: today's defaults (params/base.yaml)
-        with open(os.path.join(os.path.dirname(os.path.abspath(sys.argv[0])), "..", "params", "base.yaml")) as fh:
-            for key, value in yaml.safe_load(fh)["numerics"].items():
-                params["numerics"].setdefault(key, value)
+        for key, value in P.load_yaml(os.path.join(P.PARAMS_DIR, "base.yaml"))[0]["numerics"].items():
+            params["numerics"].setdefault(key, value)
         params["numerics"]["bed_sleep_every"] = opts["bed_sleep"]
         bed_sleep.install(params, state)
         warmup = 2 * opts["bed_sleep"] + 10

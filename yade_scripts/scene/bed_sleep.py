@@ -40,7 +40,7 @@ Example (inside yade)
 >>> state["bed_sleep"]["asleep"]    # grains asleep at the last check  # doctest: +SKIP
 61203
 """
-from yade import O, utils
+from yade import O, Vector3, utils
 from yade.wrapper import Sphere
 
 from .cloud_window import _collider, _resort   # the collider's full sort, shared
@@ -64,6 +64,7 @@ class _Sleep:
         self.stash = {}         # (id1, id2) -> the CohFrictPhys attributes of an erased contact
         self.keys_of = {}       # id -> stash keys it is part of
         self.calm_before = set()
+        self.walls = set()      # ids of the bodies that are no grains (fixed for the deposit)
 
 
 _now = _Sleep()
@@ -98,8 +99,7 @@ def _live_load(bid):
             fi, ti = contact_load(i, bid)
             f, t = (fi, ti) if f is None else (f + fi, t + ti)
     if f is None:
-        z = O.bodies[bid].state.vel * 0.0
-        return z, z
+        return Vector3.Zero, Vector3.Zero
     return f, t
 
 
@@ -116,8 +116,11 @@ def _grains():
             and (b.dynamic or b.id in _now.asleep)]
 
 
-def _walls():
-    return {b.id for b in O.bodies if b is not None and not isinstance(b.shape, Sphere)}
+def _restore(key, attrs):
+    """The stashed contact ``key`` (id1, id2) back in the container with its attributes ``attrs``."""
+    j = utils.createInteraction(key[0], key[1])
+    for name, value in attrs.items():
+        setattr(j.phys, name, value)
 
 
 def _wake(ids):
@@ -129,23 +132,19 @@ def _wake(ids):
         b.groupMask = AWAKE
         for key in _now.keys_of.pop(bid, ()):
             attrs = _now.stash.pop(key, None)
-            if attrs is None:
-                continue                      # restored already, with its other grain
-            j = utils.createInteraction(key[0], key[1])
-            for name, value in attrs.items():
-                setattr(j.phys, name, value)
+            if attrs is not None:             # else restored already, with its other grain
+                _restore(key, attrs)
 
 
-def _sleep(ids, walls):
+def _sleep(ids):
     """Put ``ids`` to sleep (module docstring, rule 2)."""
     for bid in ids:
         b = O.bodies[bid]
-        b.state.vel = b.state.vel * 0.0
-        b.state.angVel = b.state.angVel * 0.0
+        b.state.vel, b.state.angVel = Vector3.Zero, Vector3.Zero
         b.dynamic = False
         b.groupMask = SLEEP
         _now.asleep[bid] = None
-    erase = []
+    erase, walls = [], _now.walls
     for bid in ids:
         for i in O.bodies[bid].intrs():
             if not i.isReal:
@@ -174,7 +173,6 @@ def step(state, v_s):
     Its cost follows the awake grains, not the bed: only sleepers that touch an awake grain or
     kept a load from one can have anything to wake for (a sleeper with neither has no live
     contact, and none can appear without an awake grain touching it)."""
-    walls = _walls()
     awake = [b for b in _grains() if b.id not in _now.asleep]
     speed = {b.id: _speed(b) for b in awake}
     moving = {bid for bid, v in speed.items() if v >= v_s}
@@ -216,7 +214,7 @@ def step(state, v_s):
         _now.calm_before = calm
     else:
         _now.calm_before = set()
-        _sleep(candidates, walls)
+        _sleep(candidates)
     rec = state["bed_sleep"]
     rec.update(asleep=len(_now.asleep), stashed=len(_now.stash))
     rec["woken"] = rec.get("woken", 0) + len(wake)
@@ -230,9 +228,7 @@ def wake_all():
     if _now.asleep:
         _wake(list(_now.asleep))
     for key, attrs in list(_now.stash.items()):   # none left unless a key lost its grain
-        j = utils.createInteraction(key[0], key[1])
-        for name, value in attrs.items():
-            setattr(j.phys, name, value)
+        _restore(key, attrs)
     _now.stash.clear()
     _now.keys_of.clear()
     _now.calm_before = set()
@@ -271,6 +267,7 @@ def install(params, state):
                          "the device needs YADE's default 1")
     v_s = float(params["numerics"]["bed_sleep_speed"])
     _now.__init__()                 # a fresh or loaded scene has every grain awake (saved so)
+    _now.walls = {b.id for b in O.bodies if b is not None and not isinstance(b.shape, Sphere)}
     state.setdefault("bed_sleep", {"every": every, "speed_m_s": v_s, "done": False,
                                    "installed_at_step": int(O.iter)})
     for b in O.bodies:
