@@ -66,6 +66,7 @@ numerics:
   # bed_sleep_speed (m/s, max(|v|, |w| R)) at two checks that touch no faster grain sleep (not
   # dynamic, their contacts with each other and the walls out of the loop) until a moving grain
   # touches them or their load changes; the deposit ends only with every grain awake; 0 = off
+  # (not adopted, unvalidated: ~2 x on the paper deposit's tail only; docs/specimen.md "The bed sleeps")
   bed_sleep_every: 0
   bed_sleep_speed: 1.0e-4
   # InsertionSortCollider.targetInterv: 100 = YADE's default (slow grains get a short sweep, the
